@@ -1,0 +1,211 @@
+#include "core/ForceKernel.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <omp.h>
+
+namespace gp {
+
+namespace {
+
+template <class Law>
+class ContactForceKernel final : public ForceKernel {
+  using Elastic = typename Law::ElasticModel;
+  using Rolling = typename Law::RollingModel;
+  using Params = typename Elastic::Params;
+
+ public:
+  ContactForceKernel(const System& s, bool clip) : nm_(int(s.materials.size())) {
+    params_.resize(nm_ * nm_);
+    for (int a = 0; a < nm_; ++a)
+      for (int b = 0; b < nm_; ++b)
+        params_[a * nm_ + b] = Elastic::make(s.materials[a], s.materials[b], s.interactions.get(a, b), clip);
+  }
+
+  std::string name() const override { return Law::name(); }
+
+  void compute(System& s) override {
+    Particles& p = s.p;
+    PairList& pl = s.pairs;
+    const int npair = int(pl.size());
+    s.pair_force.resize(npair);
+    s.pair_torque_i.resize(npair);
+    s.pair_torque_j.resize(npair);
+    const double dt = s.dt;
+    int contacts = 0;
+
+    const Vec3* __restrict x = p.x.data();
+    const Vec3* __restrict v = p.v.data();
+    const Vec3* __restrict w = p.w.data();
+    const double* __restrict r = p.r.data();
+    const double* __restrict m = p.m.data();
+    const int* __restrict mat = p.material.data();
+    const int* __restrict first = pl.first.data();
+    const int* __restrict second = pl.second.data();
+    ContactState* __restrict st = pl.state.data();
+    Vec3* __restrict pf = s.pair_force.data();
+    Vec3* __restrict pti = s.pair_torque_i.data();
+    Vec3* __restrict ptj = s.pair_torque_j.data();
+    const Params* __restrict prm = params_.data();
+    const int nm = nm_;
+
+    // Pass 1: one force per pair, written to the pair's own slot (no races).
+#pragma omp parallel for schedule(static) reduction(+ : contacts)
+    for (int k = 0; k < npair; ++k) {
+      const int i = first[k], j = second[k];
+      const Vec3 d = x[j] - x[i];
+      const double dist2 = norm2(d);
+      const double rsum = r[i] + r[j];
+      if (dist2 >= rsum * rsum) {
+        st[k] = ContactState{};
+        pf[k] = Vec3{};
+        pti[k] = Vec3{};
+        ptj[k] = Vec3{};
+        continue;
+      }
+      ++contacts;
+      const double dist = std::sqrt(dist2);
+      ContactKinematics ck;
+      ck.n = d * (1.0 / dist);
+      ck.delta = rsum - dist;
+      ck.rstar = r[i] * r[j] / rsum;
+      ck.mstar = m[i] * m[j] / (m[i] + m[j]);
+      // Velocity of i's contact point relative to j's (lever arms to the contact point).
+      const Vec3 vrel = v[i] - v[j] + cross(w[i] * r[i] + w[j] * r[j], ck.n);
+      ck.vn = dot(vrel, ck.n);
+      ck.vt = vrel - ck.n * ck.vn;
+      const Params& pp = prm[mat[i] * nm + mat[j]];
+      const ContactForce cf = Elastic::force(pp, ck, st[k], dt);
+      pf[k] = cf.ft - ck.n * cf.fn;
+      // Torques from the tangential force: r_i n x Ft on i, r_j n x Ft on j (both same sign).
+      const Vec3 nxft = cross(ck.n, cf.ft);
+      Vec3 ti = nxft * r[i], tj = nxft * r[j];
+      if constexpr (Rolling::kActive) Rolling::torque(pp, ck, cf, st[k], w[i], w[j], r[i], r[j], dt, ti, tj);
+      pti[k] = ti;
+      ptj[k] = tj;
+    }
+    s.contacts_pp = contacts;
+
+    // Pass 2: gather per particle in a fixed order (results independent of the thread count).
+    const int n = int(p.size());
+    const int* __restrict off = pl.offset.data();
+    const int* __restrict toff = pl.t_offset.data();
+    const int* __restrict tp = pl.t_pair.data();
+    Vec3* __restrict f = p.f.data();
+    Vec3* __restrict t = p.t.data();
+    const Vec3 g = s.gravity;
+#pragma omp parallel for schedule(static)
+    for (int i = 0; i < n; ++i) {
+      Vec3 fi = g * m[i], ti{};
+      for (int k = off[i]; k < off[i + 1]; ++k) { fi += pf[k]; ti += pti[k]; }
+      for (int q = toff[i]; q < toff[i + 1]; ++q) { const int k = tp[q]; fi -= pf[k]; ti += ptj[k]; }
+      f[i] = fi;
+      t[i] = ti;
+    }
+
+    // Pass 3: walls, one after another; a particle appears once per wall list, so no races.
+    for (std::size_t wi = 0; wi < s.walls.size(); ++wi) wall_forces(s, s.walls[wi], s.wall_contacts[wi]);
+  }
+
+  void wall_forces(System& s, Wall& wall, WallContactList& wl) {
+    Particles& p = s.p;
+    const int nc = int(wl.particle.size());
+    const double dt = s.dt;
+    const Vec3 vw = wall.velocity;
+    const int wm = wall.material;
+    double fx = 0, fy = 0, fz = 0, fnsum = 0, power = 0;
+    int contacts = 0;
+#pragma omp parallel for schedule(static) reduction(+ : fx, fy, fz, fnsum, power, contacts)
+    for (int c = 0; c < nc; ++c) {
+      const int i = wl.particle[c];
+      double dist;
+      ContactKinematics ck;
+      if (!wall.distance(p.x[i], dist, ck.n) || dist >= p.r[i]) {
+        wl.state[c] = ContactState{};
+        continue;
+      }
+      ++contacts;
+      ck.delta = p.r[i] - dist;
+      ck.rstar = p.r[i];
+      ck.mstar = p.m[i];
+      const Vec3 vrel = p.v[i] + cross(p.w[i] * p.r[i], ck.n) - vw;
+      ck.vn = dot(vrel, ck.n);
+      ck.vt = vrel - ck.n * ck.vn;
+      const Params& pp = params_[p.material[i] * nm_ + wm];
+      const ContactForce cf = Elastic::force(pp, ck, wl.state[c], dt);
+      const Vec3 fp = cf.ft - ck.n * cf.fn;
+      Vec3 ti = cross(ck.n, cf.ft) * p.r[i], tw{};
+      if constexpr (Rolling::kActive) Rolling::torque(pp, ck, cf, wl.state[c], p.w[i], Vec3{}, p.r[i], 0.0, dt, ti, tw);
+      p.f[i] += fp;
+      p.t[i] += ti;
+      fx -= fp.x; fy -= fp.y; fz -= fp.z;
+      fnsum += cf.fn;
+      power += dot(fp, vw);
+    }
+    wall.force = {fx, fy, fz};
+    wall.normal_force = fnsum;
+    wall.contacts = contacts;
+    wall.power = power;
+  }
+
+  double contact_energy(const System& s) const override {
+    const Particles& p = s.p;
+    double e = 0;
+    for (std::size_t k = 0; k < s.pairs.size(); ++k) {
+      const int i = s.pairs.first[k], j = s.pairs.second[k];
+      const double delta = p.r[i] + p.r[j] - norm(p.x[j] - p.x[i]);
+      if (delta > 0)
+        e += Elastic::normal_energy(params_[p.material[i] * nm_ + p.material[j]], p.r[i] * p.r[j] / (p.r[i] + p.r[j]), delta);
+    }
+    for (std::size_t wi = 0; wi < s.walls.size(); ++wi)
+      for (int i : s.wall_contacts[wi].particle) {
+        double dist;
+        Vec3 n;
+        if (s.walls[wi].distance(p.x[i], dist, n) && dist < p.r[i])
+          e += Elastic::normal_energy(params_[p.material[i] * nm_ + s.walls[wi].material], p.r[i], p.r[i] - dist);
+      }
+    return e;
+  }
+
+  double min_contact_time(const System& s, double v) const override {
+    const Particles& p = s.p;
+    std::vector<double> rmin(nm_, std::numeric_limits<double>::infinity()), mmin(nm_, 0);
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const int a = p.material[i];
+      if (p.r[i] < rmin[a]) { rmin[a] = p.r[i]; mmin[a] = p.m[i]; }
+    }
+    double tmin = std::numeric_limits<double>::infinity();
+    for (int a = 0; a < nm_; ++a) {
+      if (!std::isfinite(rmin[a])) continue;
+      for (int b = 0; b < nm_; ++b) {
+        if (!s.interactions.has(a, b)) continue;
+        const Params& pp = params_[a * nm_ + b];
+        if (std::isfinite(rmin[b]))
+          tmin = std::min(tmin, Elastic::contact_time(pp, rmin[a] * rmin[b] / (rmin[a] + rmin[b]),
+                                                      mmin[a] * mmin[b] / (mmin[a] + mmin[b]), v));
+      }
+      for (const Wall& w : s.walls)
+        if (s.interactions.has(a, w.material))
+          tmin = std::min(tmin, Elastic::contact_time(params_[a * nm_ + w.material], rmin[a], mmin[a], v));
+    }
+    return tmin;
+  }
+
+ private:
+  int nm_;
+  std::vector<Params> params_;
+};
+
+}  // namespace
+
+std::unique_ptr<ForceKernel> make_force_kernel(const ContactLawVariant& law, const System& s, bool clip) {
+  return std::visit(
+      [&](auto l) -> std::unique_ptr<ForceKernel> {
+        return std::make_unique<ContactForceKernel<decltype(l)>>(s, clip);
+      },
+      law);
+}
+
+}  // namespace gp

@@ -1,0 +1,168 @@
+#include "core/Integrator.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace gp {
+
+double kick_drift(System& s) {
+  Particles& p = s.p;
+  const int n = int(p.size());
+  const double dt = s.dt, h = 0.5 * s.dt;
+  Vec3* __restrict x = p.x.data();
+  Vec3* __restrict v = p.v.data();
+  Vec3* __restrict w = p.w.data();
+  const Vec3* __restrict f = p.f.data();
+  const Vec3* __restrict t = p.t.data();
+  const double* __restrict im = p.inv_m.data();
+  const double* __restrict ii = p.inv_inertia.data();
+  const Vec3* __restrict x0 = s.search.x_at_build.data();
+  double maxd2 = 0;
+#pragma omp parallel for schedule(static) reduction(max : maxd2)
+  for (int i = 0; i < n; ++i) {
+    v[i] += f[i] * (h * im[i]);
+    w[i] += t[i] * (h * ii[i]);
+    x[i] += v[i] * dt;
+    maxd2 = std::max(maxd2, norm2(x[i] - x0[i]));
+  }
+  return maxd2;
+}
+
+void kick(System& s) {
+  Particles& p = s.p;
+  const int n = int(p.size());
+  const double h = 0.5 * s.dt;
+#pragma omp parallel for schedule(static)
+  for (int i = 0; i < n; ++i) {
+    p.v[i] += p.f[i] * (h * p.inv_m[i]);
+    p.w[i] += p.t[i] * (h * p.inv_inertia[i]);
+  }
+}
+
+namespace {
+
+// Distance left to travel in a stage that ends at a place (infinity when it ends otherwise).
+double remaining_travel(const Wall& w, const MotionStage& st) {
+  switch (st.until) {
+    case MotionStage::Until::Travel: return st.value - norm(w.point - w.motion.stage_start);
+    case MotionStage::Until::Coordinate: {
+      const double vax = st.velocity[st.axis];
+      if (vax == 0) return 1e300;
+      const double along = (st.value - w.point[st.axis]) / vax;  // time to reach the coordinate
+      return along <= 0 ? 0.0 : along * norm(st.velocity);
+    }
+    default: return 1e300;
+  }
+}
+
+}  // namespace
+
+void move_walls(System& s) {
+  double travel = 0;
+  for (Wall& w : s.walls) {
+    w.velocity = {};
+    const MotionStage* st = w.motion.active();
+    if (!st) continue;
+    Vec3 disp{};
+    if (st->kind == MotionStage::Kind::Move) {
+      w.velocity = st->velocity;
+      disp = st->velocity * s.dt;
+      const double left = remaining_travel(w, *st), len = norm(disp);
+      if (len > 0 && left < len) disp *= std::max(left, 0.0) / len;
+    } else if (st->kind == MotionStage::Kind::MoveBack) {
+      const Vec3 to = w.initial_point - w.point;
+      const double dist = norm(to);
+      if (dist > 0) {
+        w.velocity = to * (st->speed / dist);
+        disp = w.velocity * s.dt;
+        if (norm(disp) > dist) disp = to;
+      }
+    }
+    w.point += disp;
+    w.motion.stage_time += s.dt;
+    w.motion.travelled_since_rebuild += norm(disp);
+    travel = std::max(travel, w.motion.travelled_since_rebuild);
+  }
+  s.wall_travel = travel;
+}
+
+void advance_wall_stages(System& s) {
+  for (Wall& w : s.walls) {
+    const MotionStage* st = w.motion.active();
+    if (!st) continue;
+    bool end = false;
+    switch (st->kind) {
+      case MotionStage::Kind::MoveBack:
+        end = norm2(w.point - w.initial_point) == 0.0 || (st->until == MotionStage::Until::Time && w.motion.stage_time >= st->value);
+        break;
+      default:
+        switch (st->until) {
+          case MotionStage::Until::Forever: break;
+          case MotionStage::Until::Time: end = w.motion.stage_time >= st->value * (1 - 1e-12); break;
+          case MotionStage::Until::Force: end = w.normal_force >= st->value; break;
+          case MotionStage::Until::Travel:
+          case MotionStage::Until::Coordinate: end = remaining_travel(w, *st) <= 1e-15; break;
+        }
+    }
+    if (end) {
+      w.motion.current++;
+      w.motion.stage_time = 0;
+      w.motion.stage_start = w.point;
+    }
+  }
+}
+
+void rebuild_neighbors(System& s) {
+  s.search.build(s.p, s.pairs);
+  const double skin = s.search.skin;
+  s.wall_contacts.resize(s.walls.size());
+  for (std::size_t k = 0; k < s.walls.size(); ++k) {
+    const Wall& w = s.walls[k];
+    WallContactList& old = s.wall_contacts[k];
+    WallContactList nw;
+    for (int i = 0; i < int(s.p.size()); ++i) {
+      double dist;
+      Vec3 n;
+      if (w.distance(s.p.x[i], dist, n) && dist < s.p.r[i] + skin) nw.particle.push_back(i);
+    }
+    nw.state.assign(nw.particle.size(), ContactState{});
+    std::size_t a = 0, b = 0;
+    while (a < nw.particle.size() && b < old.particle.size()) {
+      if (nw.particle[a] < old.particle[b]) ++a;
+      else if (nw.particle[a] > old.particle[b]) ++b;
+      else { nw.state[a] = old.state[b]; ++a; ++b; }
+    }
+    old = std::move(nw);
+  }
+  for (Wall& w : s.walls) w.motion.travelled_since_rebuild = 0;
+  s.wall_travel = 0;
+}
+
+void step(System& s, ForceKernel& kernel) {
+  const double maxd2 = kick_drift(s);
+  move_walls(s);
+  const double half = 0.5 * s.search.skin;
+  if (std::sqrt(maxd2) + s.wall_travel > half) rebuild_neighbors(s);
+  kernel.compute(s);
+  kick(s);
+  s.time += s.dt;
+  s.step++;
+  advance_wall_stages(s);
+}
+
+double kinetic_energy(const System& s) {
+  const Particles& p = s.p;
+  double e = 0;
+  const int n = int(p.size());
+#pragma omp parallel for reduction(+ : e)
+  for (int i = 0; i < n; ++i) e += 0.5 * p.m[i] * norm2(p.v[i]) + 0.5 / p.inv_inertia[i] * norm2(p.w[i]);
+  return e;
+}
+
+double gravity_potential(const System& s) {
+  double e = 0;
+  for (std::size_t i = 0; i < s.p.size(); ++i) e -= s.p.m[i] * dot(s.gravity, s.p.x[i]);
+  return e;
+}
+
+}  // namespace gp

@@ -1,0 +1,40 @@
+// Particles: structure-of-arrays storage of all spheres (one array per quantity, no per-particle objects).
+#pragma once
+#include <cstddef>
+#include <vector>
+
+#include "core/Vec3.hpp"
+
+namespace gp {
+
+struct Particles {
+  std::vector<Vec3> x;       // position [m]
+  std::vector<Vec3> v;       // velocity [m/s]
+  std::vector<Vec3> w;       // angular velocity [rad/s]
+  std::vector<Vec3> f;       // force [N]
+  std::vector<Vec3> t;       // torque [N m]
+  std::vector<double> r;     // radius [m]
+  std::vector<double> m;     // mass [kg]
+  std::vector<double> inv_m;      // 1/mass [1/kg]
+  std::vector<double> inv_inertia;  // 1/(2/5 m r^2) [1/(kg m^2)]
+  std::vector<int> material;      // index into the scene's material list
+
+  std::size_t size() const { return x.size(); }
+
+  void reserve(std::size_t n) {
+    x.reserve(n); v.reserve(n); w.reserve(n); f.reserve(n); t.reserve(n);
+    r.reserve(n); m.reserve(n); inv_m.reserve(n); inv_inertia.reserve(n); material.reserve(n);
+  }
+
+  // Adds a solid sphere of uniform density.
+  void add(const Vec3& pos, double radius, double density, int mat, const Vec3& vel = {}) {
+    constexpr double kPi = 3.14159265358979323846;
+    const double mass = density * 4.0 / 3.0 * kPi * radius * radius * radius;
+    x.push_back(pos); v.push_back(vel); w.push_back({}); f.push_back({}); t.push_back({});
+    r.push_back(radius); m.push_back(mass); inv_m.push_back(1.0 / mass);
+    inv_inertia.push_back(1.0 / (0.4 * mass * radius * radius));
+    material.push_back(mat);
+  }
+};
+
+}  // namespace gp

@@ -1,0 +1,32 @@
+#include "core/TimeStep.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace gp {
+
+double rayleigh_time_step(const System& s) {
+  constexpr double kPi = 3.14159265358979323846;
+  double t = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < s.p.size(); ++i) {
+    const Material& m = s.materials[s.p.material[i]];
+    const double tr = kPi * s.p.r[i] * std::sqrt(m.density / m.shear()) / (0.1631 * m.poisson + 0.8766);
+    t = std::min(t, tr);
+  }
+  return t;
+}
+
+TimeStepReport time_step_report(const System& s, const ForceKernel& k, double impact_speed, double chosen) {
+  TimeStepReport r;
+  r.rayleigh = rayleigh_time_step(s);
+  r.impact_speed = std::max(impact_speed, 1e-6);
+  r.contact_time = k.min_contact_time(s, r.impact_speed);
+  // At least 10 steps per contact time, and no more than the Rayleigh time.
+  r.critical = std::min(r.rayleigh, r.contact_time / 10.0);
+  r.chosen = chosen;
+  r.fraction = chosen / r.critical;
+  return r;
+}
+
+}  // namespace gp

@@ -1,0 +1,25 @@
+// TimeStep: the critical time steps of a scene (shared/design/physics.md, "Time step").
+#pragma once
+#include <string>
+
+#include "core/ForceKernel.hpp"
+#include "core/System.hpp"
+
+namespace gp {
+
+// Rayleigh time of the smallest particle of each material, minimum over materials:
+// TR = pi R sqrt(rho/G) / (0.1631 nu + 0.8766).
+double rayleigh_time_step(const System& s);
+
+struct TimeStepReport {
+  double rayleigh = 0;        // [s]
+  double contact_time = 0;    // Hertz (or linear) contact time at the expected impact speed [s]
+  double impact_speed = 0;    // [m/s]
+  double critical = 0;        // min(rayleigh, contact_time / 10): the stable limit used [s]
+  double chosen = 0;          // [s]
+  double fraction = 0;        // chosen / critical
+};
+
+TimeStepReport time_step_report(const System& s, const ForceKernel& k, double impact_speed, double chosen);
+
+}  // namespace gp

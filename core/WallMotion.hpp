@@ -1,0 +1,38 @@
+// WallMotion: a wall's prescribed motion as a list of stages, each "move at v until <condition>",
+// "hold for t", or "move back to the start at speed s". Conditions: time in stage, normal force on
+// the wall, travel in the stage, or a coordinate reached.
+#pragma once
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "core/Vec3.hpp"
+
+namespace gp {
+
+struct MotionStage {
+  enum class Kind { Move, Hold, MoveBack };
+  enum class Until { Forever, Time, Force, Travel, Coordinate };
+  Kind kind = Kind::Hold;
+  Vec3 velocity;          // Move: [m/s]
+  double speed = 0;       // MoveBack: [m/s]
+  Until until = Until::Forever;
+  double value = 0;       // seconds, newtons, metres
+  int axis = 2;           // Coordinate: 0 x, 1 y, 2 z
+  std::string label;      // for logs and output ("press", "withdraw", ...)
+};
+
+struct WallMotion {
+  std::vector<MotionStage> stages;
+  int current = 0;            // index of the active stage; == stages.size() when done (wall at rest)
+  double stage_time = 0;      // time spent in the current stage [s]
+  Vec3 stage_start;           // wall point when the stage began
+  double travelled_since_rebuild = 0;  // path length since the last neighbour rebuild [m]
+
+  bool done() const { return current >= int(stages.size()); }
+  bool is_static() const { return stages.empty(); }
+  const MotionStage* active() const { return done() ? nullptr : &stages[current]; }
+};
+
+}  // namespace gp

@@ -1,0 +1,52 @@
+// ContactState: the history a contact carries between steps (fixed size, no heap).
+#pragma once
+#include <cmath>
+
+#include "core/Vec3.hpp"
+
+namespace gp {
+
+struct ContactState {
+  Vec3 xi;  // accumulated tangential displacement of i relative to j [m]
+  Vec3 mr;  // accumulated rolling moment on i (elastic-plastic rolling only) [N m]
+};
+
+// What a contact law needs to know about one contact at one step.
+// n points from i to the other body (particle j or the wall); vrel is the velocity of i's contact
+// point relative to the other body's contact point.
+struct ContactKinematics {
+  Vec3 n;
+  double delta;  // overlap [m], > 0 in contact
+  double rstar;  // effective radius [m]
+  double mstar;  // effective mass [kg]
+  double vn;     // dot(vrel, n), > 0 while approaching [m/s]
+  Vec3 vt;       // tangential part of vrel [m/s]
+};
+
+// What a normal+tangential law returns: force on i is -fn n + ft.
+struct ContactForce {
+  double fn;     // total normal force, > 0 repulsive [N]
+  double fn_el;  // elastic part [N]
+  double kt;     // current tangential stiffness [N/m] (rolling spring uses it)
+  Vec3 ft;       // tangential force on i [N]
+};
+
+// Damping ratio from restitution: beta = ln e / sqrt(ln^2 e + pi^2) (negative for e < 1).
+inline double beta_from_restitution(double e) {
+  constexpr double kPi = 3.14159265358979323846;
+  if (e >= 1.0) return 0.0;
+  const double l = std::log(e);
+  return l / std::sqrt(l * l + kPi * kPi);
+}
+
+// Rotates the stored tangential vector onto the current tangent plane, keeping its length
+// (physics.md: "tangential history projected onto the current tangent plane").
+inline void project_to_tangent_plane(Vec3& xi, const Vec3& n) {
+  const double len2 = norm2(xi);
+  if (len2 == 0.0) return;
+  xi -= n * dot(xi, n);
+  const double new2 = norm2(xi);
+  if (new2 > 0.0) xi *= std::sqrt(len2 / new2);
+}
+
+}  // namespace gp

@@ -1,0 +1,72 @@
+// HertzMindlin: Hertz normal force with Mindlin no-slip tangential stiffness, viscous damping from
+// restitution and a Coulomb cap (EDEM/MUSEN formulation; shared/design/physics.md, "Hertz-Mindlin").
+//   a = sqrt(R* delta), Sn = 2 E* a, St = 8 G* a
+//   Fn_el = 4/3 E* sqrt(R*) delta^1.5,  Fn_d = -2 sqrt(5/6) beta sqrt(Sn m*) vn
+//   Ft = -St xi - 2 sqrt(5/6) beta sqrt(St m*) vt, capped at mu |Fn| (xi reset to -Ft/St, no damping while sliding)
+#pragma once
+#include <algorithm>
+#include <cmath>
+
+#include "models/ContactState.hpp"
+#include "models/Material.hpp"
+
+namespace gp {
+
+struct HertzMindlin {
+  static constexpr const char* kName = "hertz_mindlin";
+  struct Params {
+    double estar = 0;  // effective Young's modulus [Pa]
+    double gstar = 0;  // effective shear modulus [Pa]
+    double damp = 0;   // -2 sqrt(5/6) beta >= 0
+    double mu = 0;     // sliding friction
+    double mur = 0;    // rolling friction
+    bool clip_attractive = false;  // clip Fn >= 0 (raises the effective restitution, see physics.md)
+  };
+
+  static Params make(const Material& a, const Material& b, const Interaction& ia, bool clip) {
+    Params p;
+    p.estar = 1.0 / ((1 - a.poisson * a.poisson) / a.young + (1 - b.poisson * b.poisson) / b.young);
+    p.gstar = 1.0 / ((2 - a.poisson) / a.shear() + (2 - b.poisson) / b.shear());
+    p.damp = -2.0 * std::sqrt(5.0 / 6.0) * beta_from_restitution(ia.restitution);
+    p.mu = ia.sliding_friction;
+    p.mur = ia.rolling_friction;
+    p.clip_attractive = clip;
+    return p;
+  }
+
+  // Updates xi (history) and returns the force on i.
+  static inline ContactForce force(const Params& p, const ContactKinematics& k, ContactState& s, double dt) {
+    ContactForce out;
+    const double sq = std::sqrt(k.rstar * k.delta);  // contact radius a
+    const double sn = 2.0 * p.estar * sq;
+    const double st = 8.0 * p.gstar * sq;
+    out.fn_el = (2.0 / 3.0) * sn * k.delta;
+    out.fn = out.fn_el + p.damp * std::sqrt(sn * k.mstar) * k.vn;
+    if (p.clip_attractive && out.fn < 0) out.fn = 0;
+    out.kt = st;
+    project_to_tangent_plane(s.xi, k.n);
+    s.xi += k.vt * dt;
+    Vec3 ft_el = s.xi * (-st);
+    const double cap = p.mu * std::max(out.fn, 0.0);  // an attractive (damping) normal force carries no friction
+    const double fte2 = norm2(ft_el);
+    if (fte2 > cap * cap) {
+      const double fte = std::sqrt(fte2);
+      out.ft = ft_el * (cap / fte);
+      s.xi = st > 0 ? out.ft * (-1.0 / st) : Vec3{};
+    } else {
+      out.ft = ft_el - k.vt * (p.damp * std::sqrt(st * k.mstar));
+    }
+    return out;
+  }
+
+  // Elastic energy stored in the normal spring (for energy checks): 8/15 E* sqrt(R*) delta^2.5.
+  static double normal_energy(const Params& p, double rstar, double delta) {
+    return 8.0 / 15.0 * p.estar * std::sqrt(rstar) * std::pow(delta, 2.5);
+  }
+  // Contact time of a normal impact at speed v (Hertz): 2.87 (m*^2/(R* E*^2 v))^(1/5).
+  static double contact_time(const Params& p, double rstar, double mstar, double v) {
+    return 2.87 * std::pow(mstar * mstar / (rstar * p.estar * p.estar * v), 0.2);
+  }
+};
+
+}  // namespace gp

@@ -1,0 +1,58 @@
+// LinearSpringDashpot: the PFC linear contact of the older seed papers (biomass, wheat, 2D silo).
+//   Fn = kn delta + cn vn, cn = -2 beta sqrt(kn m*);  dFt = -ks vt dt;  |Ft| <= mu Fn
+// No tangential damping (as in PFC's linear model). shared/design/physics.md, "Linear spring-dashpot".
+#pragma once
+#include <algorithm>
+#include <cmath>
+
+#include "models/ContactState.hpp"
+#include "models/Material.hpp"
+
+namespace gp {
+
+struct LinearSpringDashpot {
+  static constexpr const char* kName = "linear";
+  struct Params {
+    double kn = 0, ks = 0;  // [N/m]
+    double damp = 0;        // -2 beta >= 0
+    double mu = 0, mur = 0;
+    bool clip_attractive = false;
+  };
+
+  static Params make(const Material&, const Material&, const Interaction& ia, bool clip) {
+    Params p;
+    p.kn = ia.kn;
+    p.ks = ia.ks;
+    p.damp = -2.0 * beta_from_restitution(ia.restitution);
+    p.mu = ia.sliding_friction;
+    p.mur = ia.rolling_friction;
+    p.clip_attractive = clip;
+    return p;
+  }
+
+  static inline ContactForce force(const Params& p, const ContactKinematics& k, ContactState& s, double dt) {
+    ContactForce out;
+    out.fn_el = p.kn * k.delta;
+    out.fn = out.fn_el + p.damp * std::sqrt(p.kn * k.mstar) * k.vn;
+    if (p.clip_attractive && out.fn < 0) out.fn = 0;
+    out.kt = p.ks;
+    project_to_tangent_plane(s.xi, k.n);
+    s.xi += k.vt * dt;
+    out.ft = s.xi * (-p.ks);
+    const double cap = p.mu * std::max(out.fn, 0.0);  // an attractive (damping) normal force carries no friction
+    const double ft2 = norm2(out.ft);
+    if (ft2 > cap * cap) {
+      out.ft *= cap / std::sqrt(ft2);
+      s.xi = p.ks > 0 ? out.ft * (-1.0 / p.ks) : Vec3{};
+    }
+    return out;
+  }
+
+  static double normal_energy(const Params& p, double, double delta) { return 0.5 * p.kn * delta * delta; }
+  // Half period of the undamped spring: pi sqrt(m*/kn).
+  static double contact_time(const Params& p, double, double mstar, double) {
+    return 3.14159265358979323846 * std::sqrt(mstar / p.kn);
+  }
+};
+
+}  // namespace gp

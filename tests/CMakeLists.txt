@@ -1,0 +1,14 @@
+# Catch2 v2 (Debian 'catch2'): one test executable per area; ctest runs each test case separately
+# so failures are reported by name.
+add_library(gp_catch_main STATIC catch_main.cpp)
+target_link_libraries(gp_catch_main PUBLIC Catch2::Catch2)
+
+include(Catch)
+function(gp_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE granupress_lib gp_catch_main)
+  target_compile_options(${name} PRIVATE -Wall -Wextra)
+  catch_discover_tests(${name} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} PROPERTIES ENVIRONMENT "GRANUPRESS_BIN=$<TARGET_FILE:granupress>")
+endfunction()
+
+gp_test(test_contact models/test_contact_impact.cpp models/test_oblique_impact.cpp)

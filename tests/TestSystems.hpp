@@ -1,0 +1,37 @@
+// Small systems built in code for the physics tests.
+#pragma once
+#include <memory>
+
+#include "core/ForceKernel.hpp"
+#include "core/Integrator.hpp"
+#include "core/System.hpp"
+
+namespace gp::test {
+
+inline Material glass() { return Material{"glass", 2500.0, 6.3e10, 0.22}; }
+
+// A system with one material (and optionally a wall material) and one interaction.
+inline System one_material_system(const Material& m, const Interaction& ia, bool with_wall_material = false) {
+  System s;
+  s.materials.push_back(m);
+  if (with_wall_material) s.materials.push_back(Material{"steel", 7800.0, 2.1e11, 0.3});
+  s.interactions.resize(int(s.materials.size()));
+  for (int a = 0; a < int(s.materials.size()); ++a)
+    for (int b = 0; b < int(s.materials.size()); ++b) s.interactions.set(a, b, ia);
+  return s;
+}
+
+inline std::unique_ptr<ForceKernel> kernel(const System& s, const std::string& elastic = "hertz_mindlin",
+                                           const std::string& rolling = "none") {
+  ContactLawVariant law;
+  make_contact_law(elastic, rolling, law);
+  return make_force_kernel(law, s, false);
+}
+
+inline void start(System& s, ForceKernel& k, double skin) {
+  s.search.skin = skin;
+  rebuild_neighbors(s);
+  k.compute(s);
+}
+
+}  // namespace gp::test
