@@ -1,1 +1,79 @@
-int main() { return 0; }
+// granupress command line: run, check, bench.
+#include <CLI/CLI.hpp>
+#include <iostream>
+
+#include <omp.h>
+
+#include "Version.hpp"
+#include "core/Benchmark.hpp"
+#include "core/JsonReader.hpp"
+#include "core/SceneRunner.hpp"
+#include "scenes/SceneTypes.hpp"
+
+namespace {
+
+enum Exit { kOk = 0, kOther = 1, kBadInput = 2, kUnstable = 3 };
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"granupress: discrete element simulation of granule compaction in a die.\n"
+               "Exit codes: 0 success, 2 bad input, 3 run stopped because it went unstable, 1 anything else."};
+  app.set_version_flag("--version", std::string("granupress ") + gp::kVersion + " (" + gp::kGitCommit + ")");
+  app.require_subcommand(1);
+
+  std::string scene, out = "out";
+  int threads = 0;
+  bool quiet = false;
+  auto* run = app.add_subcommand("run", "Run a scene file.");
+  run->add_option("scene", scene, "Scene file (JSON)")->required();
+  run->add_option("--out", out, "Output folder (results.h5, series.csv, snapshots.xdmf)")->capture_default_str();
+  run->add_option("--threads", threads, "OpenMP threads (default: all cores)");
+  run->add_flag("--quiet", quiet, "No progress lines");
+
+  auto* check = app.add_subcommand("check", "Validate a scene and print what the run will be (counts, models, time steps, cost).");
+  check->add_option("scene", scene, "Scene file (JSON)")->required();
+  check->add_option("--threads", threads, "OpenMP threads assumed for the estimate");
+
+  gp::BenchOptions bo;
+  auto* bench = app.add_subcommand("bench", "Time the compression of a dense die bed: particle-steps/s and contact-updates/s.");
+  bench->add_option("--particles", bo.particles, "Number of spheres")->capture_default_str();
+  bench->add_option("--steps", bo.steps, "Timed steps per repeat")->capture_default_str();
+  bench->add_option("--repeats", bo.repeats, "Repeats (the median is reported)")->capture_default_str();
+  bench->add_option("--bed", bo.bed_cache, "Settled bed CSV: loaded if it exists, else created and saved there")->capture_default_str();
+  bench->add_option("--lammps-data", bo.lammps_data, "Also write the settled bed as a LIGGGHTS data file");
+  bench->add_option("--threads", bo.thread_counts, "Thread counts to time (default: 1 and all)");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? kOk : kBadInput;
+  }
+  if (threads > 0) omp_set_num_threads(threads);
+
+  try {
+    if (*run || *check) {
+      const gp::SceneSpec spec = gp::read_scene(scene);
+      gp::BuiltScene b = gp::build_scene(spec, gp::make_scene_controller(spec));
+      if (*check) {
+        gp::describe(spec, b, std::cout, gp::estimated_particle_steps_per_s(omp_get_max_threads()));
+        std::cout << "ok: the scene is valid\n";
+        return kOk;
+      }
+      gp::describe(spec, b, std::cout, gp::estimated_particle_steps_per_s(omp_get_max_threads()));
+      gp::RunOptions opt;
+      opt.out_dir = out;
+      opt.quiet = quiet;
+      const gp::RunOutcome r = gp::run_scene(spec, b, opt, std::cout);
+      return r.exit_code == 3 ? kUnstable : r.exit_code;
+    }
+    if (*bench) return gp::run_benchmark(bo, std::cout);
+  } catch (const gp::SceneError& e) {
+    std::cerr << "error: invalid input\n" << e.what();
+    return kBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return kOther;
+  }
+  return kOther;
+}

@@ -12,3 +12,4 @@ function(gp_test name)
 endfunction()
 
 gp_test(test_contact models/test_contact_impact.cpp models/test_oblique_impact.cpp)
+gp_test(test_core core/test_neighbor_list.cpp core/test_bed_physics.cpp)

@@ -1,0 +1,193 @@
+#include "core/Results.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <sstream>
+#include <stdexcept>
+
+#include <hdf5.h>
+
+#include "Version.hpp"
+
+namespace gp {
+
+namespace {
+
+void check(herr_t e, const char* what) {
+  if (e < 0) throw std::runtime_error(std::string("HDF5 error: ") + what);
+}
+
+void attr_string(hid_t obj, const std::string& name, const std::string& value) {
+  hid_t type = H5Tcopy(H5T_C_S1);
+  H5Tset_size(type, std::max<std::size_t>(value.size(), 1));
+  H5Tset_strpad(type, H5T_STR_NULLTERM);
+  hid_t space = H5Screate(H5S_SCALAR);
+  if (H5Aexists(obj, name.c_str()) > 0) H5Adelete(obj, name.c_str());
+  hid_t a = H5Acreate2(obj, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT);
+  check(H5Awrite(a, type, value.c_str()), "attribute write");
+  H5Aclose(a);
+  H5Sclose(space);
+  H5Tclose(type);
+}
+
+void attr_double(hid_t obj, const std::string& name, double value) {
+  hid_t space = H5Screate(H5S_SCALAR);
+  if (H5Aexists(obj, name.c_str()) > 0) H5Adelete(obj, name.c_str());
+  hid_t a = H5Acreate2(obj, name.c_str(), H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, H5P_DEFAULT);
+  check(H5Awrite(a, H5T_NATIVE_DOUBLE, &value), "attribute write");
+  H5Aclose(a);
+  H5Sclose(space);
+}
+
+void write_dataset(hid_t loc, const std::string& name, const double* data, hsize_t rows, hsize_t cols) {
+  hsize_t dims[2] = {rows, cols};
+  hid_t space = H5Screate_simple(cols == 1 ? 1 : 2, dims, nullptr);
+  hid_t d = H5Dcreate2(loc, name.c_str(), H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  if (d < 0) throw std::runtime_error("HDF5: cannot create dataset " + name);
+  check(H5Dwrite(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), "dataset write");
+  H5Dclose(d);
+  H5Sclose(space);
+}
+
+hid_t open_file(const std::string& path) {
+  hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  if (f < 0) throw std::runtime_error("cannot open " + path + " for writing");
+  return f;
+}
+
+std::string now_iso() {
+  std::time_t t = std::time(nullptr);
+  char buf[64];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
+  return buf;
+}
+
+}  // namespace
+
+Results::Results(const std::string& dir, const std::vector<std::string>& columns, const std::string& scene_text,
+                 const std::string& scene_file, int threads)
+    : dir_(dir), columns_(columns) {
+  std::filesystem::create_directories(dir);
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // errors are reported by our own checks
+  hid_t f = H5Fcreate(h5_path().c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  if (f < 0) throw std::runtime_error("cannot create " + h5_path());
+  attr_string(f, "scene_json", scene_text);
+  attr_string(f, "scene_file", scene_file);
+  attr_string(f, "granupress_version", kVersion);
+  attr_string(f, "git_commit", kGitCommit);
+  attr_string(f, "date_utc", now_iso());
+  attr_double(f, "threads", threads);
+  hid_t g = H5Gcreate2(f, "series", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  // One extendible 1-D dataset per column.
+  for (const auto& c : columns_) {
+    hsize_t dims[1] = {0}, maxd[1] = {H5S_UNLIMITED}, chunk[1] = {1024};
+    hid_t space = H5Screate_simple(1, dims, maxd);
+    hid_t plist = H5Pcreate(H5P_DATASET_CREATE);
+    H5Pset_chunk(plist, 1, chunk);
+    hid_t d = H5Dcreate2(g, c.c_str(), H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, plist, H5P_DEFAULT);
+    H5Dclose(d);
+    H5Pclose(plist);
+    H5Sclose(space);
+  }
+  H5Gclose(g);
+  H5Gclose(H5Gcreate2(f, "snapshots", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT));
+  H5Fclose(f);
+  std::ofstream csv(dir_ + "/series.csv");
+  for (std::size_t i = 0; i < columns_.size(); ++i) csv << (i ? "," : "") << columns_[i];
+  csv << "\n";
+}
+
+void Results::add_row(const std::vector<double>& row) { all_rows_.push_back(row); }
+
+void Results::flush() {
+  const std::size_t n0 = flushed_rows_, n1 = all_rows_.size();
+  if (n1 == n0) return;
+  hid_t f = open_file(h5_path());
+  std::vector<double> col(n1 - n0);
+  for (std::size_t c = 0; c < columns_.size(); ++c) {
+    hid_t d = H5Dopen2(f, ("series/" + columns_[c]).c_str(), H5P_DEFAULT);
+    hsize_t newsize[1] = {n1};
+    check(H5Dset_extent(d, newsize), "extend series");
+    hid_t fs = H5Dget_space(d);
+    hsize_t start[1] = {n0}, count[1] = {n1 - n0};
+    H5Sselect_hyperslab(fs, H5S_SELECT_SET, start, nullptr, count, nullptr);
+    hid_t ms = H5Screate_simple(1, count, nullptr);
+    for (std::size_t r = n0; r < n1; ++r) col[r - n0] = all_rows_[r][c];
+    check(H5Dwrite(d, H5T_NATIVE_DOUBLE, ms, fs, H5P_DEFAULT, col.data()), "write series");
+    H5Sclose(ms);
+    H5Sclose(fs);
+    H5Dclose(d);
+  }
+  H5Fclose(f);
+  std::ofstream csv(dir_ + "/series.csv", std::ios::app);
+  csv << std::setprecision(10);
+  for (std::size_t r = n0; r < n1; ++r) {
+    for (std::size_t c = 0; c < columns_.size(); ++c) csv << (c ? "," : "") << all_rows_[r][c];
+    csv << "\n";
+  }
+  flushed_rows_ = n1;
+}
+
+void Results::snapshot(double time, const Particles& p, const std::string& label) {
+  flush();
+  const int k = int(snaps_.size());
+  hid_t f = open_file(h5_path());
+  hid_t g = H5Gcreate2(f, ("snapshots/" + std::to_string(k)).c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  const std::size_t n = p.size();
+  static_assert(sizeof(Vec3) == 3 * sizeof(double));
+  write_dataset(g, "position_m", &p.x[0].x, n, 3);
+  write_dataset(g, "velocity_m_s", &p.v[0].x, n, 3);
+  write_dataset(g, "angular_velocity_rad_s", &p.w[0].x, n, 3);
+  write_dataset(g, "radius_m", p.r.data(), n, 1);
+  std::vector<double> mat(p.material.begin(), p.material.end());
+  write_dataset(g, "material", mat.data(), n, 1);
+  attr_double(g, "time_s", time);
+  if (!label.empty()) attr_string(g, "label", label);
+  H5Gclose(g);
+  H5Fclose(f);
+  snaps_.push_back({k, time, n});
+  write_xdmf();
+}
+
+void Results::summary(const std::map<std::string, double>& values, const std::map<std::string, std::string>& text) {
+  flush();
+  hid_t f = open_file(h5_path());
+  hid_t g = H5Lexists(f, "summary", H5P_DEFAULT) > 0 ? H5Gopen2(f, "summary", H5P_DEFAULT)
+                                                       : H5Gcreate2(f, "summary", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  for (const auto& [k, v] : values) attr_double(g, k, v);
+  for (const auto& [k, v] : text) attr_string(g, k, v);
+  H5Gclose(g);
+  H5Fclose(f);
+}
+
+void Results::write_xdmf() const {
+  const std::string tmp = dir_ + "/snapshots.xdmf.tmp";
+  {
+    std::ofstream x(tmp);
+    x << "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n<Domain>\n"
+      << "<Grid Name=\"particles\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+    for (const auto& s : snaps_) {
+      const std::string g = "results.h5:/snapshots/" + std::to_string(s.index);
+      x << " <Grid Name=\"step" << s.index << "\" GridType=\"Uniform\">\n"
+        << "  <Time Value=\"" << std::setprecision(12) << s.time << "\"/>\n"
+        << "  <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << s.n << "\"/>\n"
+        << "  <Geometry GeometryType=\"XYZ\"><DataItem Dimensions=\"" << s.n << " 3\" Format=\"HDF\" NumberType=\"Float\" Precision=\"8\">"
+        << g << "/position_m</DataItem></Geometry>\n"
+        << "  <Attribute Name=\"radius_m\" AttributeType=\"Scalar\" Center=\"Node\"><DataItem Dimensions=\"" << s.n
+        << "\" Format=\"HDF\" NumberType=\"Float\" Precision=\"8\">" << g << "/radius_m</DataItem></Attribute>\n"
+        << "  <Attribute Name=\"velocity_m_s\" AttributeType=\"Vector\" Center=\"Node\"><DataItem Dimensions=\"" << s.n
+        << " 3\" Format=\"HDF\" NumberType=\"Float\" Precision=\"8\">" << g << "/velocity_m_s</DataItem></Attribute>\n"
+        << "  <Attribute Name=\"material\" AttributeType=\"Scalar\" Center=\"Node\"><DataItem Dimensions=\"" << s.n
+        << "\" Format=\"HDF\" NumberType=\"Float\" Precision=\"8\">" << g << "/material</DataItem></Attribute>\n"
+        << " </Grid>\n";
+    }
+    x << "</Grid>\n</Domain>\n</Xdmf>\n";
+  }
+  std::filesystem::rename(tmp, dir_ + "/snapshots.xdmf");
+}
+
+}  // namespace gp

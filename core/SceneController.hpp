@@ -1,0 +1,45 @@
+// SceneController: what a scene type adds to the generic run loop: its phases, its series columns,
+// when it is done, and its summary. One implementation per scene type (scenes/).
+#pragma once
+#include <map>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "core/System.hpp"
+
+namespace gp {
+
+class SceneController {
+ public:
+  virtual ~SceneController() = default;
+  virtual std::vector<std::string> columns() const = 0;       // series names (SI units in the name)
+  virtual void start(System& s) = 0;                          // after particles and walls exist
+  virtual void row(const System& s, std::vector<double>& out) const = 0;
+  virtual bool after_step(System& s) = 0;                     // true when the scene is finished
+  virtual double progress(const System& s) const = 0;         // 0..1
+  virtual std::string phase() const = 0;
+  virtual double expected_duration() const = 0;               // simulated seconds (estimate)
+  virtual double expected_impact_speed(const System& s) const = 0;  // [m/s]
+  virtual void summary(const System& s, std::map<std::string, double>& values, std::ostream& out) const = 0;
+};
+
+// The "generic" scene: walls move by their stages, the run ends at stop time.
+class GenericScene final : public SceneController {
+ public:
+  explicit GenericScene(double stop_time) : stop_(stop_time) {}
+  std::vector<std::string> columns() const override;
+  void start(System&) override {}
+  void row(const System& s, std::vector<double>& out) const override;
+  bool after_step(System& s) override { return s.time >= stop_ * (1 - 1e-12); }
+  double progress(const System& s) const override { return s.time / stop_; }
+  std::string phase() const override { return "run"; }
+  double expected_duration() const override { return stop_; }
+  double expected_impact_speed(const System& s) const override;
+  void summary(const System& s, std::map<std::string, double>& values, std::ostream& out) const override;
+
+ private:
+  double stop_;
+};
+
+}  // namespace gp

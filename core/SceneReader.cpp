@@ -1,0 +1,346 @@
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "core/JsonReader.hpp"
+#include "core/SceneSpec.hpp"
+
+namespace gp {
+
+namespace {
+
+constexpr double kInf = JsonObject::kInf;
+
+int material_index(const std::vector<Material>& mats, const std::string& name, JsonObject& o, const std::string& key) {
+  for (std::size_t i = 0; i < mats.size(); ++i)
+    if (mats[i].name == name) return int(i);
+  if (!name.empty()) {
+    std::vector<std::string> names;
+    for (const auto& m : mats) names.push_back(m.name);
+    const std::string near = closest_word(name, names);
+    o.diag().error(o.path() + "/" + key, "found \"" + name + "\", which is not a material of /materials" +
+                                             (near.empty() ? "" : " (did you mean \"" + near + "\"?)"));
+  }
+  return 0;
+}
+
+void read_materials(JsonObject& root, SceneSpec& s) {
+  for (JsonObject& m : root.objects("materials", true, 1)) {
+    Material mat;
+    mat.name = m.string("name");
+    mat.density = m.number("density_kg_m3", 0, 1e5, std::nullopt, true, "kg/m^3");
+    mat.young = m.number("young_Pa", 0, 1e13, std::nullopt, true, "Pa");
+    mat.poisson = m.number("poisson", -0.99, 0.4999);
+    m.finish();
+    for (const auto& other : s.materials)
+      if (other.name == mat.name && !mat.name.empty()) m.diag().error(m.path() + "/name", "material \"" + mat.name + "\" is defined twice");
+    s.materials.push_back(mat);
+  }
+}
+
+void read_interactions(JsonObject& root, SceneSpec& s) {
+  const int nm = int(s.materials.size());
+  s.interactions.resize(nm);
+  const bool linear = s.contact_model == "linear";
+  for (JsonObject& o : root.objects("interactions", true, 1)) {
+    const auto names = o.strings("materials", 2);
+    const int a = material_index(s.materials, names[0], o, "materials/0");
+    const int b = material_index(s.materials, names[1], o, "materials/1");
+    Interaction ia;
+    ia.restitution = o.number("restitution", 0, 1, std::nullopt, true);
+    ia.sliding_friction = o.number("sliding_friction", 0, 100, 0.5);
+    ia.rolling_friction = o.number("rolling_friction", 0, 100, 0.0);
+    if (linear) {
+      ia.kn = o.number("kn_N_m", 0, kInf, std::nullopt, true, "N/m");
+      ia.ks = o.number("ks_N_m", 0, kInf, ia.kn * 0.8, false, "N/m");
+    }
+    o.finish();
+    if (nm > 0 && s.interactions.has(a, b) && !names[0].empty())
+      o.diag().error(o.path(), "the interaction " + names[0] + "-" + names[1] + " is defined twice");
+    if (nm > 0) s.interactions.set(a, b, ia);
+  }
+}
+
+SizeDistribution read_size(JsonObject& o) {
+  SizeDistribution d;
+  const std::string kind = o.string("distribution", {"constant", "uniform", "normal", "lognormal"});
+  if (kind == "constant") {
+    d.kind = SizeDistribution::Kind::Constant;
+    d.a = o.number("value_m", 0, 1, std::nullopt, true, "m");
+  } else if (kind == "uniform") {
+    d.kind = SizeDistribution::Kind::Uniform;
+    d.a = o.number("min_m", 0, 1, std::nullopt, true, "m");
+    d.b = o.number("max_m", d.a, 1, std::nullopt, false, "m");
+  } else if (kind == "normal") {
+    d.kind = SizeDistribution::Kind::Normal;
+    d.a = o.number("mean_m", 0, 1, std::nullopt, true, "m");
+    d.b = o.number("std_m", 0, d.a, std::nullopt, false, "m");
+    d.min = o.number("min_m", 0, d.a, std::max(d.a - 3 * d.b, 0.1 * d.a), true, "m");
+    d.max = o.number("max_m", d.a, 1, d.a + 3 * d.b, false, "m");
+  } else if (kind == "lognormal") {
+    d.kind = SizeDistribution::Kind::LogNormal;
+    d.a = o.number("median_m", 0, 1, std::nullopt, true, "m");
+    d.b = o.number("sigma_ln", 0, 3, std::nullopt);
+    d.min = o.number("min_m", 0, d.a, d.a * std::exp(-3 * d.b), true, "m");
+    d.max = o.number("max_m", d.a, 1, d.a * std::exp(3 * d.b), false, "m");
+  }
+  o.finish();
+  return d;
+}
+
+void read_particles(JsonObject& root, SceneSpec& s) {
+  auto po = root.object("particles", true);
+  if (!po) return;
+  if (po->has("file")) {
+    s.particle_file = po->string("file");
+    s.particle_file_material = material_index(s.materials, po->string("material"), *po, "material");
+    po->finish();
+    return;
+  }
+  po->string("generator", {"random_insertion"});
+  InsertionSpec ins;
+  ins.count = po->integer("count", 1, 50000000);
+  ins.material = material_index(s.materials, po->string("material"), *po, "material");
+  if (!s.materials.empty()) ins.density = s.materials[ins.material].density;
+  ins.seed = std::uint64_t(po->integer("seed", 0, 1L << 62, 1));
+  if (auto so = po->object("radius_m", true)) ins.size = read_size(*so);
+  if (auto ro = po->object("region", true)) {
+    const std::string kind = ro->string("type", {"box", "cylinder"});
+    if (kind == "box") {
+      ins.region.kind = InsertionRegion::Kind::Box;
+      ins.region.lo = ro->vec3("min_m");
+      ins.region.hi = ro->vec3("max_m");
+      for (int d = 0; d < 3; ++d)
+        if (ins.region.hi[d] <= ins.region.lo[d])
+          ro->diag().error(ro->path() + "/max_m", "each component must exceed the one of min_m");
+    } else if (kind == "cylinder") {
+      ins.region.kind = InsertionRegion::Kind::Cylinder;
+      const auto c = ro->numbers("center_xy_m", 2);
+      ins.region.cx = c[0];
+      ins.region.cy = c[1];
+      ins.region.radius = ro->number("radius_m", 0, kInf, std::nullopt, true, "m");
+      ins.region.zmin = ro->number("z_min_m", -kInf, kInf, std::nullopt, false, "m");
+      ins.region.zmax = ro->number("z_max_m", ins.region.zmin, kInf, std::nullopt, true, "m");
+    }
+    ro->finish();
+  }
+  po->finish();
+  s.insertions.push_back(ins);
+}
+
+MotionStage read_stage(JsonObject& o) {
+  MotionStage st;
+  st.label = o.string("label", {}, "");
+  const int kinds = int(o.has("move_m_s")) + int(o.has("hold_s")) + int(o.has("move_back_m_s"));
+  if (kinds != 1) {
+    o.diag().error(o.path(), "a motion stage needs exactly one of \"move_m_s\", \"hold_s\", \"move_back_m_s\"");
+    return st;
+  }
+  if (o.has("hold_s")) {
+    st.kind = MotionStage::Kind::Hold;
+    st.until = MotionStage::Until::Time;
+    st.value = o.number("hold_s", 0, kInf, std::nullopt, false, "s");
+  } else if (o.has("move_back_m_s")) {
+    st.kind = MotionStage::Kind::MoveBack;
+    st.speed = o.number("move_back_m_s", 0, 1e3, std::nullopt, true, "m/s");
+  } else {
+    st.kind = MotionStage::Kind::Move;
+    st.velocity = o.vec3("move_m_s");
+    if (auto u = o.object("until", true)) {
+      const int n = int(u->has("time_s")) + int(u->has("force_N")) + int(u->has("travel_m")) + int(u->has("x_m")) +
+                    int(u->has("y_m")) + int(u->has("z_m"));
+      if (n != 1) u->diag().error(u->path(), "needs exactly one of \"time_s\", \"force_N\", \"travel_m\", \"x_m\", \"y_m\", \"z_m\"");
+      if (u->has("time_s")) { st.until = MotionStage::Until::Time; st.value = u->number("time_s", 0, kInf, std::nullopt, true, "s"); }
+      if (u->has("force_N")) { st.until = MotionStage::Until::Force; st.value = u->number("force_N", 0, kInf, std::nullopt, true, "N"); }
+      if (u->has("travel_m")) { st.until = MotionStage::Until::Travel; st.value = u->number("travel_m", 0, kInf, std::nullopt, true, "m"); }
+      const char* axes[3] = {"x_m", "y_m", "z_m"};
+      for (int a = 0; a < 3; ++a)
+        if (u->has(axes[a])) {
+          st.until = MotionStage::Until::Coordinate;
+          st.axis = a;
+          st.value = u->number(axes[a], -kInf, kInf, std::nullopt, false, "m");
+          if (st.velocity[a] == 0) u->diag().error(u->path() + "/" + axes[a], "the stage does not move along this axis, so the coordinate is never reached");
+        }
+      u->finish();
+    }
+  }
+  o.finish();
+  return st;
+}
+
+void read_walls(JsonObject& root, SceneSpec& s) {
+  for (JsonObject& o : root.objects("walls", false)) {
+    Wall w;
+    w.name = o.string("name");
+    const std::string type = o.string("type", {"plane", "disc", "cylinder", "box"});
+    w.material = material_index(s.materials, o.string("material"), o, "material");
+    std::vector<MotionStage> stages;
+    for (JsonObject& m : o.objects("motion", false)) stages.push_back(read_stage(m));
+    if (type == "box") {
+      const Vec3 lo = o.vec3("min_m"), hi = o.vec3("max_m");
+      o.finish();
+      // Inside of an axis-aligned box = six planes facing inwards.
+      const char* side[6] = {"x-", "x+", "y-", "y+", "z-", "z+"};
+      for (int k = 0; k < 6; ++k) {
+        Wall p = w;
+        p.type = Wall::Type::Plane;
+        p.name = w.name + "/" + side[k];
+        const int ax = k / 2;
+        p.point = (k % 2 == 0) ? lo : hi;
+        p.normal = {};
+        p.normal[ax] = (k % 2 == 0) ? 1.0 : -1.0;
+        p.motion.stages = stages;
+        s.walls.push_back(p);
+      }
+      continue;
+    }
+    w.point = o.vec3("point_m");
+    if (type == "plane" || type == "disc") {
+      w.type = type == "plane" ? Wall::Type::Plane : Wall::Type::Disc;
+      w.normal = o.vec3("normal", std::nullopt, true);
+      if (type == "disc") w.radius = o.number("radius_m", 0, kInf, std::nullopt, true, "m");
+    } else {
+      w.type = Wall::Type::Cylinder;
+      w.normal = o.vec3("axis", std::nullopt, true);
+      w.radius = o.number("radius_m", 0, kInf, std::nullopt, true, "m");
+      w.axial_min = o.number("axial_min_m", -kInf, kInf, -kInf, false, "m");
+      w.axial_max = o.number("axial_max_m", w.axial_min, kInf, kInf, false, "m");
+    }
+    w.motion.stages = stages;
+    o.finish();
+    for (const auto& other : s.walls)
+      if (other.name == w.name) o.diag().error(o.path() + "/name", "wall \"" + w.name + "\" is defined twice");
+    s.walls.push_back(w);
+  }
+  for (Wall& w : s.walls) { w.initial_point = w.point; w.motion.stage_start = w.point; }
+}
+
+DiePressingSpec read_die_pressing(JsonObject& o, const SceneSpec& s) {
+  DiePressingSpec d;
+  std::vector<std::string> names;
+  for (const auto& w : s.walls) names.push_back(w.name);
+  d.die = o.string("die_wall", names);
+  d.punch = o.string("punch_wall", names);
+  d.floor = o.string("floor_wall", names);
+  if (auto st = o.object("settle")) {
+    d.settle_max_time = st->number("max_time_s", 0, kInf, d.settle_max_time, true, "s");
+    d.settle_min_time = st->number("min_time_s", 0, d.settle_max_time, d.settle_min_time, false, "s");
+    d.settle_speed = st->number("speed_m_s", 0, kInf, d.settle_speed, true, "m/s");
+    st->finish();
+  }
+  d.punch_speed = o.number("punch_speed_m_s", 0, 1e3, std::nullopt, true, "m/s");
+  d.target_strain = o.number("target_strain", 0, 0.95, 0.0, false);
+  d.target_stress = o.number("target_stress_Pa", 0, kInf, 0.0, false, "Pa");
+  if ((d.target_strain > 0) == (d.target_stress > 0))
+    o.diag().error(o.path(), "give exactly one of \"target_strain\" (0 to 0.95) and \"target_stress_Pa\" (> 0)");
+  d.hold_time = o.number("hold_s", 0, kInf, 0.0, false, "s");
+  d.withdraw = o.boolean("withdraw", true);
+  d.withdraw_speed = o.number("withdraw_speed_m_s", 0, 1e3, d.punch_speed, true, "m/s");
+  o.finish();
+  for (const auto& w : s.walls) {
+    if (w.name == d.punch && w.type != Wall::Type::Disc && w.type != Wall::Type::Plane)
+      o.diag().error(o.path() + "/punch_wall", "the punch must be a \"disc\" or \"plane\" wall");
+    if (w.name == d.punch && !w.motion.stages.empty())
+      o.diag().error(o.path() + "/punch_wall", "the punch's motion is set by the scene: remove its \"motion\"");
+    if (w.name == d.die && w.type != Wall::Type::Cylinder)
+      o.diag().error(o.path() + "/die_wall", "the die must be a \"cylinder\" wall");
+  }
+  return d;
+}
+
+}  // namespace
+
+SceneSpec read_scene_text(const std::string& text, const std::string& name) {
+  Diagnostics d;
+  d.file = name;
+  json j;
+  try {
+    j = json::parse(text);
+  } catch (const json::parse_error& e) {
+    d.error("", std::string("not valid JSON: ") + e.what());
+    d.throw_if_any();
+  }
+  SceneSpec s;
+  s.file = name;
+  s.text = text;
+  JsonObject root(&j, "", &d);
+  d.throw_if_any();
+  s.type = root.string("scene", {"die_pressing", "generic"});
+  s.description = root.string("description", {}, "");
+  read_materials(root, s);
+  if (auto cl = root.object("contact_law")) {
+    s.contact_model = cl->string("model", {"hertz_mindlin", "linear"}, "hertz_mindlin");
+    s.rolling_model = cl->string("rolling", {"none", "constant_torque", "elastic_plastic"}, "none");
+    s.clip_attractive = cl->boolean("clip_attractive_normal_force", false);
+    cl->finish();
+  }
+  read_interactions(root, s);
+  s.gravity = root.vec3("gravity_m_s2", Vec3{0, 0, -9.81});
+  read_particles(root, s);
+  read_walls(root, s);
+  // Every material pair that can meet needs an interaction.
+  const int nm = int(s.materials.size());
+  if (d.errors.empty()) {
+    std::vector<int> used_p;
+    for (const auto& ins : s.insertions) used_p.push_back(ins.material);
+    if (!s.particle_file.empty()) used_p.push_back(s.particle_file_material);
+    for (int a : used_p) {
+      for (int b : used_p)
+        if (!s.interactions.has(a, b))
+          d.error("/interactions", "no interaction for the pair " + s.materials[a].name + "-" + s.materials[b].name);
+      for (const auto& w : s.walls)
+        if (!s.interactions.has(a, w.material))
+          d.error("/interactions", "no interaction for the pair " + s.materials[a].name + "-" + s.materials[w.material].name +
+                                       " (wall \"" + w.name + "\")");
+    }
+  }
+  (void)nm;
+  if (auto ts = root.object("time_step", true)) {
+    if (ts->has("dt_s") == ts->has("fraction_of_critical"))
+      d.error(ts->path(), "give exactly one of \"dt_s\" and \"fraction_of_critical\"");
+    s.dt = ts->has("dt_s") ? ts->number("dt_s", 0, 1, std::nullopt, true, "s") : 0.0;
+    s.dt_fraction = ts->has("fraction_of_critical") ? ts->number("fraction_of_critical", 0, 10, std::nullopt, true) : 0.0;
+    s.allow_large_time_step = ts->boolean("allow_large_time_step", false);
+    s.impact_speed = ts->number("expected_impact_speed_m_s", 0, 1e4, 0.0, false, "m/s");
+    ts->finish();
+  }
+  if (auto nb = root.object("neighbor")) {
+    s.skin = nb->number("skin_m", 0, 1, 0.0, false, "m");
+    s.skin_fraction = nb->number("skin_fraction_of_diameter", 0, 10, 0.2, true);
+    nb->finish();
+  }
+  if (auto mo = root.object("monitor")) {
+    s.max_overlap_fraction = mo->number("max_overlap_fraction", 0, 1, s.max_overlap_fraction, true);
+    s.monitor_every = mo->integer("check_every_steps", 1, 1000000, s.monitor_every);
+    mo->finish();
+  }
+  if (auto out = root.object("output")) {
+    s.series_interval = out->number("series_interval_s", 0, kInf, 0.0, false, "s");
+    s.snapshot_interval = out->number("snapshot_interval_s", 0, kInf, 0.0, false, "s");
+    s.progress_interval = out->number("progress_interval_s", 0, kInf, 2.0, true, "s");
+    out->finish();
+  }
+  if (s.type == "generic") {
+    if (auto st = root.object("stop", true)) {
+      s.stop_time = st->number("time_s", 0, kInf, std::nullopt, true, "s");
+      st->finish();
+    }
+  }
+  if (s.type == "die_pressing") {
+    if (auto dp = root.object("die_pressing", true)) s.die_pressing = read_die_pressing(*dp, s);
+  }
+  root.finish();
+  d.throw_if_any();
+  return s;
+}
+
+SceneSpec read_scene(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw SceneError(path + ": cannot open the scene file\n");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return read_scene_text(ss.str(), path);
+}
+
+}  // namespace gp

@@ -1,0 +1,271 @@
+#include "core/SceneRunner.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <iomanip>
+#include <sstream>
+
+#include <omp.h>
+
+#include "core/Integrator.hpp"
+#include "core/JsonReader.hpp"
+#include "core/ParticleFile.hpp"
+#include "core/Results.hpp"
+
+namespace gp {
+
+namespace {
+
+std::string hms(double s) {
+  if (!std::isfinite(s) || s < 0) return "--:--:--";
+  const long t = long(s + 0.5);
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%02ld:%02ld:%02ld", t / 3600, (t / 60) % 60, t % 60);
+  return buf;
+}
+
+// The state kept at the last monitor check that passed (written out if the run goes unstable).
+struct GoodState {
+  Particles p;
+  double time = 0;
+  long step = 0;
+};
+
+}  // namespace
+
+std::vector<std::string> GenericScene::columns() const { return {"time_s", "kinetic_energy_J", "contacts"}; }
+void GenericScene::row(const System& s, std::vector<double>& out) const {
+  out = {s.time, kinetic_energy(s), double(s.contacts_pp)};
+}
+double GenericScene::expected_impact_speed(const System& s) const {
+  double v = 0;
+  for (const auto& x : s.p.v) v = std::max(v, 2 * norm(x));
+  for (const auto& w : s.walls)
+    for (const auto& st : w.motion.stages) v = std::max({v, norm(st.velocity), st.speed});
+  return std::max(v, 0.01);
+}
+void GenericScene::summary(const System& s, std::map<std::string, double>& values, std::ostream& out) const {
+  values["final_time_s"] = s.time;
+  values["kinetic_energy_J"] = kinetic_energy(s);
+  out << "  final time " << s.time << " s, kinetic energy " << kinetic_energy(s) << " J\n";
+}
+
+double estimated_particle_steps_per_s(int threads) {
+  // Measured with `granupress bench` on the 2-core development machine (see README, Performance).
+  return 1.5e7 * std::min(threads, 2) * 0.9;
+}
+
+BuiltScene build_scene(const SceneSpec& spec, std::unique_ptr<SceneController> controller) {
+  BuiltScene b;
+  System& s = b.sys;
+  s.materials = spec.materials;
+  s.interactions = spec.interactions;
+  s.walls = spec.walls;
+  s.gravity = spec.gravity;
+  Diagnostics d;
+  d.file = spec.file;
+  try {
+    for (const auto& ins : spec.insertions) insert_random(ins, s.p);
+    if (!spec.particle_file.empty())
+      read_particle_csv(spec.particle_file, spec.materials[spec.particle_file_material].density, spec.particle_file_material, s.p);
+  } catch (const std::runtime_error& e) {
+    d.error("/particles", e.what());
+    d.throw_if_any();
+  }
+  ContactLawVariant law;
+  make_contact_law(spec.contact_model, spec.rolling_model, law);
+  b.kernel = make_force_kernel(law, s, spec.clip_attractive);
+  b.controller = std::move(controller);
+  b.controller->start(s);
+  double rmax = 0;
+  for (double r : s.p.r) rmax = std::max(rmax, r);
+  s.search.skin = spec.skin > 0 ? spec.skin : spec.skin_fraction * 2 * rmax;
+  const double v = spec.impact_speed > 0 ? spec.impact_speed : b.controller->expected_impact_speed(s);
+  const TimeStepReport probe = time_step_report(s, *b.kernel, v, 1.0);
+  const double dt = spec.dt > 0 ? spec.dt : spec.dt_fraction * probe.critical;
+  b.ts = time_step_report(s, *b.kernel, v, dt);
+  s.dt = dt;
+  if (b.ts.fraction > 1.0) {
+    std::ostringstream m;
+    m << "the time step " << dt << " s is " << std::setprecision(3) << b.ts.fraction
+      << " times the stable limit " << b.ts.critical << " s (Rayleigh " << b.ts.rayleigh << " s, contact time/10 "
+      << b.ts.contact_time / 10 << " s at " << v << " m/s)";
+    if (!spec.allow_large_time_step) {
+      d.error("/time_step", m.str() + "; allowed: at most the limit, or set \"allow_large_time_step\": true");
+      d.throw_if_any();
+    }
+    b.warnings.push_back("warning: " + m.str() + "; running anyway (allow_large_time_step)");
+  }
+  return b;
+}
+
+void describe(const SceneSpec& spec, const BuiltScene& b, std::ostream& out, double est) {
+  const System& s = b.sys;
+  out << "scene        " << spec.file << " (" << spec.type << ")\n";
+  if (!spec.description.empty()) out << "             " << spec.description << "\n";
+  out << "particles    " << s.p.size() << "\n";
+  out << "walls        " << s.walls.size() << ":";
+  for (const auto& w : s.walls) out << " " << w.name;
+  out << "\n";
+  out << "contact law  " << b.kernel->name() << (spec.clip_attractive ? " (attractive normal force clipped)" : "") << "\n";
+  out << std::setprecision(4);
+  out << "time step    Rayleigh " << b.ts.rayleigh << " s; contact time " << b.ts.contact_time << " s at expected impact speed "
+      << b.ts.impact_speed << " m/s\n";
+  out << "             stable limit min(Rayleigh, contact time/10) = " << b.ts.critical << " s; chosen " << b.ts.chosen
+      << " s (" << b.ts.fraction << " of the limit)\n";
+  const double T = b.controller->expected_duration();
+  const double steps = T / b.ts.chosen;
+  out << "duration     about " << T << " s simulated, " << std::setprecision(3) << steps << " steps\n";
+  out << "skin         " << s.search.skin << " m\n";
+  const double secs = steps * double(s.p.size()) / est;
+  out << "estimate     about " << hms(secs) << " on " << omp_get_max_threads() << " threads (cost model: "
+      << est << " particle-steps/s)\n";
+  for (const auto& w : b.warnings) out << w << "\n";
+}
+
+RunOutcome run_scene(const SceneSpec& spec, BuiltScene& b, const RunOptions& opt, std::ostream& log) {
+  using clock = std::chrono::steady_clock;
+  const auto t0 = clock::now();
+  System& s = b.sys;
+  ForceKernel& k = *b.kernel;
+  SceneController& c = *b.controller;
+  for (const auto& w : b.warnings) log << w << "\n";
+  rebuild_neighbors(s);
+  k.compute(s);
+
+  Results res(opt.out_dir, c.columns(), spec.text, spec.file, omp_get_max_threads());
+  const double T = c.expected_duration();
+  const double series_dt = spec.series_interval > 0 ? spec.series_interval : T / 1000.0;
+  const double snap_dt = spec.snapshot_interval > 0 ? spec.snapshot_interval : 1e300;
+  double next_series = 0, next_snap = snap_dt;
+  std::vector<double> row;
+  c.row(s, row);
+  res.add_row(row);
+  next_series += series_dt;
+  res.snapshot(s.time, s.p, "initial");
+
+  // Energy bookkeeping for the monitor: kinetic energy can never exceed what went in.
+  const double e_kin0 = kinetic_energy(s), e_el0 = k.contact_energy(s), pe0 = gravity_potential(s);
+  double wall_work_in = 0;
+  GoodState good{s.p, s.time, s.step};
+
+  auto elapsed = [&] { return std::chrono::duration<double>(clock::now() - t0).count(); };
+  double last_progress = 0;
+  long last_progress_step = 0;
+  RunOutcome outcome;
+
+  auto fail = [&](const std::string& why) {
+    outcome.exit_code = 3;
+    outcome.diagnosis = why;
+    res.flush();
+    res.snapshot(good.time, good.p, "last_good_state");
+    std::map<std::string, double> v{{"unstable", 1}, {"last_good_time_s", good.time}, {"last_good_step", double(good.step)}};
+    res.summary(v, {{"diagnosis", why}});
+    log << "\nerror: run stopped, unstable: " << why << "\n"
+        << "       the last good state (t = " << good.time << " s, step " << good.step << ") is snapshot '"
+        << "last_good_state' in " << res.h5_path() << "\n";
+  };
+
+  bool done = false;
+  while (!done) {
+    step(s, k);
+    for (const Wall& w : s.walls) wall_work_in += std::max(w.power, 0.0) * s.dt;
+    done = c.after_step(s);
+
+    if (s.step % spec.monitor_every == 0 || done) {
+      // 1. Finite positions and velocities.
+      for (std::size_t i = 0; i < s.p.size(); ++i)
+        if (!isfinite(s.p.x[i]) || !isfinite(s.p.v[i]) || !isfinite(s.p.w[i])) {
+          fail("particle " + std::to_string(i) + " has a non-finite position or velocity at step " + std::to_string(s.step) +
+               " (t = " + std::to_string(s.time) + " s)");
+          return outcome.wall_seconds = elapsed(), outcome;
+        }
+      // 2. Overlaps.
+      double worst = 0;
+      int wi = -1, wj = -1;
+      for (std::size_t q = 0; q < s.pairs.size(); ++q) {
+        const int i = s.pairs.first[q], j = s.pairs.second[q];
+        const double delta = s.p.r[i] + s.p.r[j] - norm(s.p.x[j] - s.p.x[i]);
+        const double f = delta / std::min(s.p.r[i], s.p.r[j]);
+        if (f > worst) { worst = f; wi = i; wj = j; }
+      }
+      for (std::size_t w = 0; w < s.walls.size(); ++w)
+        for (int i : s.wall_contacts[w].particle) {
+          double dist;
+          Vec3 n;
+          if (s.walls[w].distance(s.p.x[i], dist, n) && (s.p.r[i] - dist) / s.p.r[i] > worst) {
+            worst = (s.p.r[i] - dist) / s.p.r[i];
+            wi = i;
+            wj = -1 - int(w);
+          }
+        }
+      if (worst > spec.max_overlap_fraction) {
+        std::ostringstream m;
+        m << "overlap of " << std::setprecision(3) << worst << " of the radius between particle " << wi << " and "
+          << (wj >= 0 ? "particle " + std::to_string(wj) : "wall \"" + s.walls[-1 - wj].name + "\"") << " at step " << s.step
+          << " (t = " << s.time << " s) exceeds the limit " << spec.max_overlap_fraction
+          << " (/monitor/max_overlap_fraction); reduce the time step or the loading speed, or stiffen the particles";
+        fail(m.str());
+        return outcome.wall_seconds = elapsed(), outcome;
+      }
+      // 3. Energy: kinetic energy above everything put in (initial kinetic + elastic, gravity, walls).
+      const double ek = kinetic_energy(s);
+      const double avail = e_kin0 + e_el0 + (pe0 - gravity_potential(s)) + wall_work_in;
+      if (ek > 2.0 * std::max(avail, 0.0) + 1e-300) {
+        std::size_t fast = 0;
+        for (std::size_t i = 1; i < s.p.size(); ++i)
+          if (norm2(s.p.v[i]) > norm2(s.p.v[fast])) fast = i;
+        std::ostringstream m;
+        m << "kinetic energy " << ek << " J exceeds twice the energy put in (" << avail << " J) at step " << s.step
+          << " (t = " << s.time << " s): the integration is unstable; fastest particle " << fast << " at "
+          << norm(s.p.v[fast]) << " m/s; time step " << s.dt << " s is " << b.ts.fraction << " of the limit";
+        fail(m.str());
+        return outcome.wall_seconds = elapsed(), outcome;
+      }
+      good.p = s.p;
+      good.time = s.time;
+      good.step = s.step;
+    }
+
+    if (s.time >= next_series || done) {
+      c.row(s, row);
+      res.add_row(row);
+      next_series += series_dt;
+      while (next_series <= s.time) next_series += series_dt;
+    }
+    if (s.time >= next_snap && !done) {
+      res.snapshot(s.time, s.p);
+      next_snap += snap_dt;
+    }
+    const double now = elapsed();
+    if (!opt.quiet && (now - last_progress >= spec.progress_interval || done)) {
+      const double frac = std::clamp(c.progress(s), 0.0, 1.0);
+      const double sps = (s.step - last_progress_step) / std::max(now - last_progress, 1e-9);
+      const double eta = frac > 0 ? now * (1 - frac) / frac : -1;
+      char buf[256];
+      std::snprintf(buf, sizeof buf, "[%-8s] t = %.5e s  %5.1f %%  step %ld  %.3g steps/s  ETA %s", c.phase().c_str(),
+                    s.time, 100 * frac, s.step, sps, hms(eta).c_str());
+      log << buf << "\n" << std::flush;
+      last_progress = now;
+      last_progress_step = s.step;
+      res.flush();
+    }
+  }
+  res.snapshot(s.time, s.p, "final");
+  outcome.wall_seconds = elapsed();
+  std::map<std::string, double> values{{"wall_time_s", outcome.wall_seconds}, {"steps", double(s.step)},
+                                       {"time_step_s", s.dt}, {"neighbor_rebuilds", double(s.search.rebuilds)}};
+  std::ostringstream sum;
+  c.summary(s, values, sum);
+  res.summary(values);
+  log << "\nsummary\n" << sum.str();
+  log << "  " << s.p.size() << " particles, " << s.step << " steps of " << s.dt << " s, " << s.search.rebuilds
+      << " neighbour rebuilds, run time " << hms(outcome.wall_seconds) << " (" << std::setprecision(4) << outcome.wall_seconds
+      << " s)\n";
+  log << "  results: " << res.h5_path() << ", " << res.dir() << "/series.csv, " << res.dir() << "/snapshots.xdmf\n";
+  return outcome;
+}
+
+}  // namespace gp

@@ -1,0 +1,46 @@
+// SceneRunner: builds a System from a SceneSpec, checks the time step, and runs the scene with
+// progress lines, a stability monitor, and output. Exit codes: 0 success, 2 bad input, 3 unstable.
+#pragma once
+#include <memory>
+#include <ostream>
+#include <string>
+
+#include "core/ForceKernel.hpp"
+#include "core/SceneController.hpp"
+#include "core/SceneSpec.hpp"
+#include "core/TimeStep.hpp"
+
+namespace gp {
+
+struct BuiltScene {
+  System sys;
+  std::unique_ptr<ForceKernel> kernel;
+  std::unique_ptr<SceneController> controller;
+  TimeStepReport ts;
+  std::vector<std::string> warnings;
+};
+
+// Throws SceneError for input problems found only now (particle file, region too small, time step
+// over the limit without "allow_large_time_step").
+BuiltScene build_scene(const SceneSpec& spec, std::unique_ptr<SceneController> controller);
+
+// Human-readable description of what a run will be (granupress check).
+void describe(const SceneSpec& spec, const BuiltScene& b, std::ostream& out, double est_steps_per_s);
+
+struct RunOptions {
+  std::string out_dir = "out";
+  bool quiet = false;
+};
+
+struct RunOutcome {
+  int exit_code = 0;
+  std::string diagnosis;
+  double wall_seconds = 0;
+};
+
+RunOutcome run_scene(const SceneSpec& spec, BuiltScene& b, const RunOptions& opt, std::ostream& log);
+
+// A rough cost model for this machine (particle-steps per second per thread), from the benchmark.
+double estimated_particle_steps_per_s(int threads);
+
+}  // namespace gp

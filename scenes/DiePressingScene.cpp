@@ -1,0 +1,183 @@
+#include "scenes/DiePressingScene.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <iomanip>
+#include <stdexcept>
+
+#include "core/Integrator.hpp"
+#include "core/JsonReader.hpp"
+
+namespace gp {
+
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+int find_wall(const System& s, const std::string& name) {
+  for (std::size_t i = 0; i < s.walls.size(); ++i)
+    if (s.walls[i].name == name) return int(i);
+  throw SceneError("die_pressing: no wall named \"" + name + "\"\n");
+}
+}  // namespace
+
+std::vector<std::string> DiePressingScene::columns() const {
+  return {"time_s",         "phase",           "punch_position_m",       "punch_force_N", "stress_Pa",
+          "strain",         "die_wall_force_N", "die_wall_axial_force_N", "floor_force_N", "kinetic_energy_J",
+          "contacts",       "wall_contacts"};
+}
+
+void DiePressingScene::start(System& s) {
+  die_ = find_wall(s, d_.die);
+  punch_ = find_wall(s, d_.punch);
+  floor_ = find_wall(s, d_.floor);
+  area_ = kPi * s.walls[die_].radius * s.walls[die_].radius;
+  floor_z_ = s.walls[floor_].point.z;
+  double top = -1e300;
+  for (std::size_t i = 0; i < s.p.size(); ++i) {
+    top = std::max(top, s.p.x[i].z + s.p.r[i]);
+    solid_volume_ += 4.0 / 3.0 * kPi * std::pow(s.p.r[i], 3);
+  }
+  if (s.walls[punch_].point.z < top)
+    throw SceneError("die_pressing: the punch \"" + d_.punch + "\" starts at z = " + std::to_string(s.walls[punch_].point.z) +
+                     " m, below the top of the particles (" + std::to_string(top) + " m): place it above them\n");
+  const Vec3 n = s.walls[punch_].normal;
+  if (!(n.z < -0.999)) throw SceneError("die_pressing: the punch normal must point down (0, 0, -1)\n");
+  est_total_ = d_.settle_max_time + 2 * 0.6 * (top - floor_z_) * std::max(d_.target_strain, 0.3) / d_.punch_speed + d_.hold_time;
+}
+
+double DiePressingScene::strain(const System& s) const {
+  if (phase_ == Phase::Settle || h0_ <= 0) return 0;
+  return (z0_ - s.walls[punch_].point.z) / h0_;
+}
+double DiePressingScene::stress(const System& s) const { return s.walls[punch_].normal_force / area_; }
+
+void DiePressingScene::row(const System& s, std::vector<double>& out) const {
+  const Wall& die = s.walls[die_];
+  int wc = 0;
+  for (const auto& w : s.walls) wc += w.contacts;
+  out = {s.time,
+         double(int(phase_)),
+         s.walls[punch_].point.z,
+         s.walls[punch_].normal_force,
+         stress(s),
+         strain(s),
+         die.normal_force,
+         dot(die.force, die.normal),
+         s.walls[floor_].normal_force,
+         kinetic_energy(s),
+         double(s.contacts_pp),
+         double(wc)};
+}
+
+void DiePressingScene::begin_pressing(System& s) {
+  double top = -1e300;
+  for (std::size_t i = 0; i < s.p.size(); ++i) top = std::max(top, s.p.x[i].z + s.p.r[i]);
+  settle_time_ = s.time;
+  h0_ = top - floor_z_;
+  z0_ = top;
+  Wall& punch = s.walls[punch_];
+  punch.point.z = top;  // lowered onto the bed (it touched nothing above it)
+  punch.initial_point = punch.point;
+  punch.motion.stages.clear();
+  MotionStage press;
+  press.kind = MotionStage::Kind::Move;
+  press.velocity = {0, 0, -d_.punch_speed};
+  press.label = "press";
+  if (d_.target_strain > 0) {
+    press.until = MotionStage::Until::Coordinate;
+    press.axis = 2;
+    press.value = top - d_.target_strain * h0_;
+  } else {
+    press.until = MotionStage::Until::Force;
+    press.value = d_.target_stress * area_;
+  }
+  punch.motion.stages.push_back(press);
+  if (d_.hold_time > 0) {
+    MotionStage hold;
+    hold.kind = MotionStage::Kind::Hold;
+    hold.until = MotionStage::Until::Time;
+    hold.value = d_.hold_time;
+    punch.motion.stages.push_back(hold);
+  }
+  if (d_.withdraw) {
+    MotionStage back;
+    back.kind = MotionStage::Kind::MoveBack;
+    back.speed = d_.withdraw_speed;
+    punch.motion.stages.push_back(back);
+  }
+  punch.motion.current = 0;
+  punch.motion.stage_time = 0;
+  punch.motion.stage_start = punch.point;
+  const double travel = d_.target_strain > 0 ? d_.target_strain * h0_ : 0.3 * h0_;
+  t_press_ = travel / d_.punch_speed;
+  est_total_ = s.time + t_press_ + d_.hold_time + (d_.withdraw ? travel / d_.withdraw_speed : 0);
+  phase_ = Phase::Press;
+  rebuild_neighbors(s);  // the punch jumped
+}
+
+bool DiePressingScene::after_step(System& s) {
+  switch (phase_) {
+    case Phase::Settle: {
+      if (s.time < d_.settle_min_time || s.step % 20 != 0) return false;
+      double vmax2 = 0;
+      for (const auto& v : s.p.v) vmax2 = std::max(vmax2, norm2(v));
+      if (vmax2 < d_.settle_speed * d_.settle_speed || s.time >= d_.settle_max_time) begin_pressing(s);
+      return false;
+    }
+    case Phase::Press:
+    case Phase::Hold:
+    case Phase::Withdraw: {
+      const double st = stress(s);
+      if (phase_ == Phase::Press && st > max_stress_) { max_stress_ = st; strain_at_max_ = strain(s); }
+      const Wall& punch = s.walls[punch_];
+      if (punch.motion.done()) { phase_ = Phase::Done; return true; }
+      const MotionStage* a = punch.motion.active();
+      phase_ = a->kind == MotionStage::Kind::Move ? Phase::Press : a->kind == MotionStage::Kind::Hold ? Phase::Hold : Phase::Withdraw;
+      return false;
+    }
+    case Phase::Done: return true;
+  }
+  return true;
+}
+
+double DiePressingScene::progress(const System& s) const { return est_total_ > 0 ? s.time / est_total_ : 0; }
+
+std::string DiePressingScene::phase() const {
+  switch (phase_) {
+    case Phase::Settle: return "settle";
+    case Phase::Press: return "press";
+    case Phase::Hold: return "hold";
+    case Phase::Withdraw: return "withdraw";
+    default: return "done";
+  }
+}
+
+double DiePressingScene::expected_duration() const { return est_total_; }
+
+double DiePressingScene::expected_impact_speed(const System& s) const {
+  // Free fall from the top of the particles to the floor, or the punch speed, whichever is larger.
+  double top = -1e300, g = norm(s.gravity);
+  for (std::size_t i = 0; i < s.p.size(); ++i) top = std::max(top, s.p.x[i].z);
+  const double fall = std::sqrt(2 * g * std::max(top - floor_z_, 0.0));
+  return std::max({fall, d_.punch_speed, 0.01});
+}
+
+void DiePressingScene::summary(const System& s, std::map<std::string, double>& v, std::ostream& out) const {
+  const double packing0 = solid_volume_ / (area_ * h0_);
+  const double packing_max = solid_volume_ / (area_ * h0_ * (1 - strain_at_max_));
+  v["bed_height_m"] = h0_;
+  v["settle_time_s"] = settle_time_;
+  v["max_stress_Pa"] = max_stress_;
+  v["strain_at_max_stress"] = strain_at_max_;
+  v["packing_fraction_initial"] = packing0;
+  v["packing_fraction_at_max_stress"] = packing_max;
+  v["final_strain"] = strain(s);
+  v["final_stress_Pa"] = stress(s);
+  out << std::setprecision(4);
+  out << "  bed height at the start of pressing " << h0_ * 1e3 << " mm (settled after " << settle_time_ << " s), packing fraction "
+      << packing0 << "\n";
+  out << "  peak punch stress " << max_stress_ / 1e3 << " kPa at strain " << strain_at_max_ << " (packing fraction " << packing_max
+      << ")\n";
+  out << "  final strain " << strain(s) << ", final stress " << stress(s) / 1e3 << " kPa\n";
+}
+
+}  // namespace gp

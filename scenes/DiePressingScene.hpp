@@ -1,0 +1,39 @@
+// DiePressingScene: uniaxial die pressing. Phases: settle under gravity (punch parked above the
+// bed), press (punch moves down at constant speed to a target strain or stress), optional hold,
+// withdraw (punch moves back to where pressing began).
+//   strain = punch travel / bed height at the start of pressing
+//   stress = punch force / die cross-section
+#pragma once
+#include "core/SceneController.hpp"
+#include "core/SceneSpec.hpp"
+
+namespace gp {
+
+class DiePressingScene final : public SceneController {
+ public:
+  explicit DiePressingScene(const DiePressingSpec& spec) : d_(spec) {}
+  std::vector<std::string> columns() const override;
+  void start(System& s) override;
+  void row(const System& s, std::vector<double>& out) const override;
+  bool after_step(System& s) override;
+  double progress(const System& s) const override;
+  std::string phase() const override;
+  double expected_duration() const override;
+  double expected_impact_speed(const System& s) const override;
+  void summary(const System& s, std::map<std::string, double>& values, std::ostream& out) const override;
+
+  double strain(const System& s) const;
+  double stress(const System& s) const;
+  double bed_height() const { return h0_; }
+
+ private:
+  void begin_pressing(System& s);
+  enum class Phase { Settle, Press, Hold, Withdraw, Done };
+  DiePressingSpec d_;
+  Phase phase_ = Phase::Settle;
+  int die_ = -1, punch_ = -1, floor_ = -1;
+  double area_ = 0, h0_ = 0, z0_ = 0, floor_z_ = 0, t_press_ = 0, est_total_ = 0;
+  double max_stress_ = 0, strain_at_max_ = 0, settle_time_ = 0, solid_volume_ = 0;
+};
+
+}  // namespace gp

@@ -1,0 +1,191 @@
+// Settled beds: floor force equals the weight in a frictionless box; wall friction in a die carries
+// part of the weight (Janssen); energy conservation of a frictionless undamped bed; results do not
+// depend on the thread count.
+#include <catch2/catch.hpp>
+#include <omp.h>
+
+#include <random>
+
+#include "core/TimeStep.hpp"
+#include "generators/RandomInsertion.hpp"
+#include "tests/TestSystems.hpp"
+
+using namespace gp;
+using namespace gp::test;
+
+namespace {
+
+Wall plane(const std::string& name, Vec3 p, Vec3 n) {
+  Wall w;
+  w.name = name;
+  w.type = Wall::Type::Plane;
+  w.point = p;
+  w.normal = n;
+  w.material = 0;
+  return w;
+}
+
+// Spheres poured into a box [0, L]^2 x [0, H] (or a die of radius L/2 centred at L/2).
+System bed(double mu_wall, bool die, int n, double restitution, double mu, double young = 5e6, double L = 0.012) {
+  Interaction ia;
+  ia.restitution = restitution;
+  ia.sliding_friction = mu;
+  Material m{"soft", 2500, young, 0.3};
+  System s = one_material_system(m, ia, true);
+  s.materials[1] = m;  // walls: same material
+  Interaction iw = ia;
+  iw.sliding_friction = mu_wall;
+  s.interactions.set(0, 1, iw);
+  s.interactions.set(1, 1, ia);
+  InsertionSpec ins;
+  ins.count = n;
+  ins.density = 2500;
+  ins.size.kind = SizeDistribution::Kind::Uniform;
+  ins.size.a = 4e-4;
+  ins.size.b = 5e-4;
+  ins.seed = 11;
+  if (die) {
+    ins.region.kind = InsertionRegion::Kind::Cylinder;
+    ins.region.cx = ins.region.cy = L / 2;
+    ins.region.radius = L / 2;
+  } else {
+    ins.region.kind = InsertionRegion::Kind::Box;
+    ins.region.lo = {0, 0, 0};
+    ins.region.hi = {L, L, 0};
+  }
+  ins.region.zmin = 0;
+  ins.region.zmax = n * 4.2 * 5e-4 * 5e-4 * 5e-4 / 0.25 / (L * L);
+  ins.region.hi.z = ins.region.zmax;
+  insert_random(ins, s.p);
+  s.walls.push_back(plane("floor", {0, 0, 0}, {0, 0, 1}));
+  if (die) {
+    Wall c;
+    c.name = "die";
+    c.type = Wall::Type::Cylinder;
+    c.point = {L / 2, L / 2, 0};
+    c.normal = {0, 0, 1};
+    c.radius = L / 2;
+    c.material = 1;
+    s.walls.push_back(c);
+  } else {
+    s.walls.push_back(plane("x0", {0, 0, 0}, {1, 0, 0}));
+    s.walls.push_back(plane("x1", {L, 0, 0}, {-1, 0, 0}));
+    s.walls.push_back(plane("y0", {0, 0, 0}, {0, 1, 0}));
+    s.walls.push_back(plane("y1", {0, L, 0}, {0, -1, 0}));
+  }
+  for (auto& w : s.walls) w.material = 1;
+  s.gravity = {0, 0, -9.81};
+  return s;
+}
+
+double total_weight(const System& s) {
+  double m = 0;
+  for (double x : s.p.m) m += x;
+  return m * 9.81;
+}
+
+}  // namespace
+
+TEST_CASE("Settled bed in a frictionless box: floor force equals the weight", "[bed][statics]") {
+  System s = bed(0.0, false, 600, 0.3, 0.0);
+  auto k = kernel(s);
+  s.dt = 0.2 * rayleigh_time_step(s);
+  start(s, *k, 1e-4);
+  double vmax = 1;
+  while (s.time < 1.5 && !(s.time > 0.1 && vmax < 1e-4)) {
+    step(s, *k);
+    if (s.step % 500 == 0) {
+      vmax = 0;
+      for (const auto& v : s.p.v) vmax = std::max(vmax, norm(v));
+    }
+  }
+  // Average over a short window to remove the residual vibration.
+  double f = 0;
+  const int nav = 2000;
+  for (int i = 0; i < nav; ++i) {
+    step(s, *k);
+    f += s.walls[0].normal_force;
+  }
+  f /= nav;
+  CHECK(f == Approx(total_weight(s)).epsilon(0.005));
+}
+
+TEST_CASE("Settled bed in a die with wall friction: the base carries less than the weight (Janssen)", "[bed][janssen]") {
+  System s = bed(0.5, true, 1200, 0.3, 0.5);
+  auto k = kernel(s);
+  s.dt = 0.2 * rayleigh_time_step(s);
+  start(s, *k, 1e-4);
+  double vmax = 1;
+  while (s.time < 1.5 && !(s.time > 0.1 && vmax < 1e-4)) {
+    step(s, *k);
+    if (s.step % 500 == 0) {
+      vmax = 0;
+      for (const auto& v : s.p.v) vmax = std::max(vmax, norm(v));
+    }
+  }
+  double f = 0, axial = 0;
+  const int nav = 1000;
+  for (int i = 0; i < nav; ++i) {
+    step(s, *k);
+    f += s.walls[0].normal_force;
+    axial += -s.walls[1].force.z;  // the die pulls the bed up through friction
+  }
+  f /= nav;
+  axial /= nav;
+  const double W = total_weight(s);
+  INFO("base " << f << " N, die friction " << axial << " N, weight " << W << " N");
+  CHECK(f < 0.95 * W);
+  CHECK(f + axial == Approx(W).epsilon(0.01));  // vertical force balance
+}
+
+TEST_CASE("Frictionless undamped bed conserves total energy to 1e-4 over 1e5 steps", "[bed][energy]") {
+  // Settle a frictionless bed with damping, then switch damping off, shake it (random velocities of
+  // 2 cm/s, so contacts open and close) and follow it for 1e5 steps at 0.1 of the Rayleigh step.
+  System s = bed(0.0, false, 300, 0.2, 0.0, 1e6, 0.004);
+  auto k = kernel(s);
+  s.dt = 0.1 * rayleigh_time_step(s);
+  start(s, *k, 1e-4);
+  for (int n = 0; n < 60000; ++n) step(s, *k);
+  Interaction elastic;
+  elastic.restitution = 1.0;
+  elastic.sliding_friction = 0.0;
+  for (int a = 0; a < 2; ++a)
+    for (int b = 0; b < 2; ++b) s.interactions.set(a, b, elastic);
+  k = kernel(s);
+  std::mt19937_64 g(1);
+  std::uniform_real_distribution<double> u(-0.02, 0.02);
+  for (auto& v : s.p.v) v = {u(g), u(g), u(g)};
+  k->compute(s);
+  // Potential energy measured from the floor (z = 0), so "relative" means relative to the bed's energy.
+  auto energy = [&] { return kinetic_energy(s) + gravity_potential(s) + k->contact_energy(s); };
+  const double e0 = energy();
+  double worst = 0;
+  for (int n = 0; n < 100000; ++n) {
+    step(s, *k);
+    if (n % 1000 == 0) worst = std::max(worst, std::fabs(energy() - e0));
+  }
+  const double e1 = energy();
+  INFO("E0 " << e0 << " J, E1 " << e1 << " J, largest deviation " << worst << " J, contacts " << s.contacts_pp);
+  CHECK(s.contacts_pp > 300);
+  CHECK(std::fabs(e1 - e0) / e0 < 1e-4);
+  CHECK(worst / e0 < 1e-4);
+}
+
+TEST_CASE("Results do not depend on the thread count", "[bed][threads]") {
+  auto run = [](int threads) {
+    omp_set_num_threads(threads);
+    System s = bed(0.3, true, 500, 0.5, 0.5);
+    auto k = kernel(s);
+    s.dt = 0.2 * rayleigh_time_step(s);
+    start(s, *k, 1e-4);
+    for (int n = 0; n < 4000; ++n) step(s, *k);
+    return s.p.x;
+  };
+  const auto a = run(1), b = run(2);
+  omp_set_num_threads(omp_get_num_procs());
+  double worst = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) worst = std::max(worst, norm(a[i] - b[i]));
+  // Pair forces are gathered per particle in a fixed order, so the trajectories are bitwise equal;
+  // the tolerance states what we promise (round-off): 1e-12 m.
+  CHECK(worst <= 1e-12);
+}

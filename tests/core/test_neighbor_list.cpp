@@ -1,0 +1,89 @@
+// The Verlet/cell neighbour list equals a brute-force n^2 search, before and after many steps, and
+// contact history survives rebuilds.
+#include <catch2/catch.hpp>
+#include <random>
+
+#include "tests/TestSystems.hpp"
+
+using namespace gp;
+using namespace gp::test;
+
+namespace {
+std::vector<std::pair<int, int>> list_pairs(const PairList& pl) {
+  std::vector<std::pair<int, int>> out;
+  for (std::size_t k = 0; k < pl.size(); ++k) out.emplace_back(pl.first[k], pl.second[k]);
+  return out;
+}
+// Pairs that must be in the list (closer than r_i + r_j + skin - 2 * displacement allowance).
+bool covers(const std::vector<std::pair<int, int>>& list, const std::vector<std::pair<int, int>>& needed) {
+  std::size_t a = 0;
+  for (const auto& p : needed) {
+    while (a < list.size() && list[a] < p) ++a;
+    if (a == list.size() || list[a] != p) return false;
+  }
+  return true;
+}
+}  // namespace
+
+TEST_CASE("Neighbour list equals brute force on random polydisperse configurations", "[neighbor]") {
+  std::mt19937_64 g(3);
+  std::uniform_real_distribution<double> u(0, 1);
+  for (int trial = 0; trial < 5; ++trial) {
+    Particles p;
+    const int n = 500 + 300 * trial;
+    for (int i = 0; i < n; ++i)
+      p.add({0.02 * u(g), 0.02 * u(g), 0.01 * u(g) + (i == 0 ? 1.0 : 0.0)}, 2e-4 + 4e-4 * u(g), 2500, 0);
+    NeighborSearch ns;
+    ns.skin = 1e-4 * (1 + trial);
+    PairList pl;
+    ns.build(p, pl);
+    CHECK(list_pairs(pl) == brute_force_pairs(p, ns.skin));
+    // Transpose consistency: each pair appears once in its second particle's list.
+    std::size_t count = 0;
+    for (int i = 0; i < n; ++i)
+      for (int q = pl.t_offset[i]; q < pl.t_offset[i + 1]; ++q) {
+        CHECK(pl.second[pl.t_pair[q]] == i);
+        ++count;
+      }
+    CHECK(count == pl.size());
+  }
+}
+
+TEST_CASE("Neighbour list stays complete over many steps of a dynamic bed; history survives rebuilds", "[neighbor]") {
+  Interaction ia;
+  ia.restitution = 0.5;
+  ia.sliding_friction = 0.5;
+  Material m{"soft", 2500, 1e7, 0.3};
+  System s = one_material_system(m, ia);
+  std::mt19937_64 g(5);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (int i = 0; i < 400; ++i) s.p.add({0.004 * u(g), 0.004 * u(g), 0.004 * u(g)}, 3e-4 + 1e-4 * u(g), 2500, 0, {0.5 * u(g), 0.5 * u(g), 0.5 * u(g)});
+  s.gravity = {};
+  // Spheres randomly placed overlap: that is fine here, they fly apart and collide.
+  auto k = kernel(s);
+  s.dt = 2e-6;
+  start(s, *k, 1e-4);
+  long rebuilds0 = s.search.rebuilds;
+  for (int n = 0; n < 3000; ++n) {
+    step(s, *k);
+    if (n % 100 == 0) {
+      // All pairs actually in contact must be in the list (the skin covers movement since the rebuild).
+      auto contact = brute_force_pairs(s.p, 0.0);
+      REQUIRE(covers(list_pairs(s.pairs), contact));
+    }
+  }
+  CHECK(s.search.rebuilds > rebuilds0 + 5);
+  // A pair in contact over a rebuild keeps its tangential history (merge on sorted pairs).
+  PairList before = s.pairs;
+  rebuild_neighbors(s);
+  int kept = 0, nonzero = 0;
+  for (std::size_t q = 0; q < before.size(); ++q) {
+    if (norm2(before.state[q].xi) == 0) continue;
+    ++nonzero;
+    const int i = before.first[q], j = before.second[q];
+    for (int r = s.pairs.offset[i]; r < s.pairs.offset[i + 1]; ++r)
+      if (s.pairs.second[r] == j && norm2(s.pairs.state[r].xi - before.state[q].xi) == 0) ++kept;
+  }
+  CHECK(nonzero > 0);
+  CHECK(kept == nonzero);
+}
