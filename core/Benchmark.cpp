@@ -148,7 +148,8 @@ int run_benchmark(const BenchOptions& o, std::ostream& out) {
       contacts = csum / o.steps;
       pairs = psum / o.steps;
       if (rep == 0)
-        out << "  (" << s.search.rebuilds - rebuilds0 << " neighbour rebuilds in " << o.steps << " steps, punch stress "
+        out << "  (" << s.search.rebuilds - rebuilds0 << " neighbour rebuilds in " << o.steps << " steps, "
+            << s.pairs.cross_pair.size() << " of " << s.pairs.size() << " pairs cross thread blocks, punch stress "
             << s.walls.back().normal_force / (M_PI * kDieRadius * kDieRadius) << " Pa at the end)\n";
     }
     std::sort(secs.begin(), secs.end());

@@ -29,83 +29,100 @@ class ContactForceKernel final : public ForceKernel {
   void compute(System& s) override {
     Particles& p = s.p;
     PairList& pl = s.pairs;
-    const int npair = int(pl.size());
-    s.pair_force.resize(npair);
-    s.pair_torque_i.resize(npair);
-    s.pair_torque_j.resize(npair);
+    const int nb = pl.nblocks();
+    s.cross_force.resize(pl.cross_pair.size());
+    s.cross_torque.resize(pl.cross_pair.size());
     const double dt = s.dt;
+    const Vec3 g = s.gravity;
     int contacts = 0;
 
     const Vec3* __restrict x = p.x.data();
     const Vec3* __restrict v = p.v.data();
     const Vec3* __restrict w = p.w.data();
+    Vec3* __restrict f = p.f.data();
+    Vec3* __restrict t = p.t.data();
     const double* __restrict r = p.r.data();
     const double* __restrict m = p.m.data();
     const int* __restrict mat = p.material.data();
-    const int* __restrict first = pl.first.data();
+    const int* __restrict off = pl.offset.data();
     const int* __restrict second = pl.second.data();
+    const int* __restrict slot = pl.cross_slot.data();
     ContactState* __restrict st = pl.state.data();
-    Vec3* __restrict pf = s.pair_force.data();
-    Vec3* __restrict pti = s.pair_torque_i.data();
-    Vec3* __restrict ptj = s.pair_torque_j.data();
+    Vec3* __restrict cf = s.cross_force.data();
+    Vec3* __restrict ct = s.cross_torque.data();
     const Params* __restrict prm = params_.data();
     const int nm = nm_;
 
-    // Pass 1: one force per pair, written to the pair's own slot (no races).
-#pragma omp parallel for schedule(static) reduction(+ : contacts)
-    for (int k = 0; k < npair; ++k) {
-      const int i = first[k], j = second[k];
-      const Vec3 d = x[j] - x[i];
-      const double dist2 = norm2(d);
-      const double rsum = r[i] + r[j];
-      if (dist2 >= rsum * rsum) {
-        st[k] = ContactState{};
-        pf[k] = Vec3{};
-        pti[k] = Vec3{};
-        ptj[k] = Vec3{};
-        continue;
+    // Phase A: each block's pairs; both particles updated directly unless the second is in a later block.
+#pragma omp parallel for schedule(static, 1) reduction(+ : contacts)
+    for (int b = 0; b < nb; ++b) {
+      const int i0 = pl.block[b], i1 = pl.block[b + 1];
+      for (int i = i0; i < i1; ++i) {
+        f[i] = g * m[i];
+        t[i] = Vec3{};
       }
-      ++contacts;
-      const double dist = std::sqrt(dist2);
-      ContactKinematics ck;
-      ck.n = d * (1.0 / dist);
-      ck.delta = rsum - dist;
-      ck.rstar = r[i] * r[j] / rsum;
-      ck.mstar = m[i] * m[j] / (m[i] + m[j]);
-      // Velocity of i's contact point relative to j's (lever arms to the contact point).
-      const Vec3 vrel = v[i] - v[j] + cross(w[i] * r[i] + w[j] * r[j], ck.n);
-      ck.vn = dot(vrel, ck.n);
-      ck.vt = vrel - ck.n * ck.vn;
-      const Params& pp = prm[mat[i] * nm + mat[j]];
-      const ContactForce cf = Elastic::force(pp, ck, st[k], dt);
-      pf[k] = cf.ft - ck.n * cf.fn;
-      // Torques from the tangential force: r_i n x Ft on i, r_j n x Ft on j (both same sign).
-      const Vec3 nxft = cross(ck.n, cf.ft);
-      Vec3 ti = nxft * r[i], tj = nxft * r[j];
-      if constexpr (Rolling::kActive) Rolling::torque(pp, ck, cf, st[k], w[i], w[j], r[i], r[j], dt, ti, tj);
-      pti[k] = ti;
-      ptj[k] = tj;
+      for (int i = i0; i < i1; ++i) {
+        // Particle i's data and force accumulators stay in registers over its pairs.
+        const Vec3 xi = x[i], vi = v[i], wri = w[i] * r[i];
+        const double ri = r[i], mi = m[i];
+        const Params* __restrict prow = prm + mat[i] * nm;
+        Vec3 fsum{}, tsum{};
+        for (int k = off[i]; k < off[i + 1]; ++k) {
+          const int j = second[k];
+          const Vec3 d = x[j] - xi;
+          const double dist2 = norm2(d);
+          const double rsum = ri + r[j];
+          if (dist2 >= rsum * rsum) {
+            if (st[k].xi.x != 0 || st[k].xi.y != 0 || st[k].xi.z != 0 || Rolling::kActive) st[k] = ContactState{};
+            if (slot[k] >= 0) { cf[slot[k]] = Vec3{}; ct[slot[k]] = Vec3{}; }
+            continue;
+          }
+          ++contacts;
+          const double dist = std::sqrt(dist2);
+          ContactKinematics ck;
+          ck.n = d * (1.0 / dist);
+          ck.delta = rsum - dist;
+          ck.rstar = ri * r[j] / rsum;
+          ck.mstar = mi * m[j] / (mi + m[j]);
+          // Velocity of i's contact point relative to j's (lever arms to the contact point).
+          const Vec3 vrel = vi - v[j] + cross(wri + w[j] * r[j], ck.n);
+          ck.vn = dot(vrel, ck.n);
+          ck.vt = vrel - ck.n * ck.vn;
+          const Params& pp = prow[mat[j]];
+          const ContactForce c = Elastic::force(pp, ck, st[k], dt);
+          const Vec3 fi = c.ft - ck.n * c.fn;
+          // Torques from the tangential force: r_i n x Ft on i, r_j n x Ft on j (both same sign).
+          const Vec3 nxft = cross(ck.n, c.ft);
+          Vec3 ti = nxft * ri, tj = nxft * r[j];
+          if constexpr (Rolling::kActive) Rolling::torque(pp, ck, c, st[k], w[i], w[j], ri, r[j], dt, ti, tj);
+          fsum += fi;
+          tsum += ti;
+          if (slot[k] < 0) {
+            f[j] -= fi;
+            t[j] += tj;
+          } else {
+            cf[slot[k]] = fi;
+            ct[slot[k]] = tj;
+          }
+        }
+        f[i] += fsum;
+        t[i] += tsum;
+      }
     }
     s.contacts_pp = contacts;
 
-    // Pass 2: gather per particle in a fixed order (results independent of the thread count).
-    const int n = int(p.size());
-    const int* __restrict off = pl.offset.data();
-    const int* __restrict toff = pl.t_offset.data();
-    const int* __restrict tp = pl.t_pair.data();
-    Vec3* __restrict f = p.f.data();
-    Vec3* __restrict t = p.t.data();
-    const Vec3 g = s.gravity;
-#pragma omp parallel for schedule(static)
-    for (int i = 0; i < n; ++i) {
-      Vec3 fi = g * m[i], ti{};
-      for (int k = off[i]; k < off[i + 1]; ++k) { fi += pf[k]; ti += pti[k]; }
-      for (int q = toff[i]; q < toff[i + 1]; ++q) { const int k = tp[q]; fi -= pf[k]; ti += ptj[k]; }
-      f[i] = fi;
-      t[i] = ti;
+    // Phase B: shares of cross-block pairs, added by the thread that owns the second particle.
+    if (nb > 1) {
+#pragma omp parallel for schedule(static, 1)
+      for (int b = 0; b < nb; ++b)
+        for (int q = pl.cross_offset[b]; q < pl.cross_offset[b + 1]; ++q) {
+          const int j = second[pl.cross_pair[q]];
+          f[j] -= cf[q];
+          t[j] += ct[q];
+        }
     }
 
-    // Pass 3: walls, one after another; a particle appears once per wall list, so no races.
+    // Walls, one after another; a particle appears once per wall list, so no races.
     for (std::size_t wi = 0; wi < s.walls.size(); ++wi) wall_forces(s, s.walls[wi], s.wall_contacts[wi]);
   }
 

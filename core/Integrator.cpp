@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <omp.h>
+
 namespace gp {
 
 double kick_drift(System& s) {
@@ -101,7 +103,8 @@ void advance_wall_stages(System& s) {
           case MotionStage::Until::Time: end = w.motion.stage_time >= st->value * (1 - 1e-12); break;
           case MotionStage::Until::Force: end = w.normal_force >= st->value; break;
           case MotionStage::Until::Travel:
-          case MotionStage::Until::Coordinate: end = remaining_travel(w, *st) <= 1e-15; break;
+          // Ends when less than a millionth of a step's travel is left (round-off of the landing).
+          case MotionStage::Until::Coordinate: end = remaining_travel(w, *st) <= 1e-6 * norm(st->velocity) * s.dt; break;
         }
     }
     if (end) {
@@ -113,7 +116,7 @@ void advance_wall_stages(System& s) {
 }
 
 void rebuild_neighbors(System& s) {
-  s.search.build(s.p, s.pairs);
+  s.search.build(s.p, s.pairs, omp_get_max_threads());
   const double skin = s.search.skin;
   s.wall_contacts.resize(s.walls.size());
   for (std::size_t k = 0; k < s.walls.size(); ++k) {

@@ -60,7 +60,7 @@ void build_grid(const Particles& p, double h, CellGrid& g) {
 
 }  // namespace
 
-void NeighborSearch::build(const Particles& p, PairList& pairs) {
+void NeighborSearch::build(const Particles& p, PairList& pairs, int nblocks) {
   const int n = int(p.size());
   ++rebuilds;
   x_at_build = p.x;
@@ -137,13 +137,32 @@ void NeighborSearch::build(const Particles& p, PairList& pairs) {
   pairs.second = std::move(second);
   pairs.state = std::move(state);
 
-  // Transpose: for each particle, the pairs in which it is the second particle (in pair order).
-  pairs.t_offset.assign(n + 1, 0);
-  for (int j : pairs.second) pairs.t_offset[j + 1]++;
-  for (int i = 0; i < n; ++i) pairs.t_offset[i + 1] += pairs.t_offset[i];
-  pairs.t_pair.resize(pairs.second.size());
-  std::vector<int> fill(pairs.t_offset.begin(), pairs.t_offset.end() - 1);
-  for (int k = 0; k < int(pairs.second.size()); ++k) pairs.t_pair[fill[pairs.second[k]]++] = k;
+  // Blocks of about equal pair count, and the cross pairs between blocks.
+  const int nb = std::max(1, std::min(nblocks, std::max(n, 1)));
+  const long np = long(pairs.second.size());
+  pairs.block.assign(nb + 1, n);
+  pairs.block[0] = 0;
+  {
+    int b = 1;
+    for (int i = 0; i < n && b < nb; ++i)
+      while (b < nb && long(pairs.offset[i]) * nb >= np * b) pairs.block[b++] = i;
+  }
+  std::vector<int> block_of(n);
+  for (int b = 0; b < nb; ++b)
+    for (int i = pairs.block[b]; i < pairs.block[b + 1]; ++i) block_of[i] = b;
+  pairs.cross_offset.assign(nb + 1, 0);
+  for (long k = 0; k < np; ++k)
+    if (block_of[pairs.second[k]] != block_of[pairs.first[k]]) pairs.cross_offset[block_of[pairs.second[k]] + 1]++;
+  for (int b = 0; b < nb; ++b) pairs.cross_offset[b + 1] += pairs.cross_offset[b];
+  pairs.cross_slot.assign(np, -1);
+  pairs.cross_pair.resize(pairs.cross_offset[nb]);
+  std::vector<int> fill(pairs.cross_offset.begin(), pairs.cross_offset.end() - 1);
+  for (long k = 0; k < np; ++k) {
+    const int bj = block_of[pairs.second[k]];
+    if (bj == block_of[pairs.first[k]]) continue;
+    pairs.cross_slot[k] = fill[bj];
+    pairs.cross_pair[fill[bj]++] = int(k);
+  }
 }
 
 std::vector<std::pair<int, int>> brute_force_pairs(const Particles& p, double skin) {

@@ -1,8 +1,12 @@
 // NeighborList: cell list + Verlet list with a skin, as a half list in CSR form (pairs i<j sorted by
 // (i, j)). Contact history lives in an array parallel to the pairs and is carried over rebuilds by a
-// merge of the old and new sorted pair lists (no maps). A transpose (pairs where p is the second
-// particle) lets forces be gathered per particle without write races, so the result does not depend
-// on the thread count.
+// merge of the old and new sorted pair lists (no maps).
+// Threads: particles are split into contiguous blocks of about equal pair count, one per thread. A
+// thread applies a pair's force to both particles when both are in its block (Newton's third law,
+// no buffers); a pair whose second particle lies in a later block writes that particle's share to a
+// cross slot, added by the owning thread after a barrier. With one thread there are no cross pairs.
+// Results are deterministic for a given thread count and differ between thread counts only by the
+// order of floating-point additions.
 #pragma once
 #include <vector>
 
@@ -16,8 +20,11 @@ struct PairList {
   std::vector<int> first;   // first particle of each pair (i)
   std::vector<int> second;  // second particle of each pair (j > i)
   std::vector<ContactState> state;  // history per pair (zero when not in contact)
-  std::vector<int> t_offset;  // size n+1: pairs whose second particle is p are t_pair[t_offset[p] .. t_offset[p+1])
-  std::vector<int> t_pair;
+  std::vector<int> block;         // nblocks+1 particle boundaries
+  std::vector<int> cross_slot;    // per pair: -1, or its slot in the cross arrays
+  std::vector<int> cross_pair;    // per slot: the pair
+  std::vector<int> cross_offset;  // nblocks+1: slots whose second particle is in block b
+  int nblocks() const { return int(block.size()) - 1; }
   std::size_t size() const { return second.size(); }
 };
 
@@ -28,7 +35,7 @@ struct NeighborSearch {
 
   // Rebuilds the pair list for all pairs closer than ri + rj + skin, keeping the history of pairs that
   // survive. Uses a cell list of cell size 2 r_max + skin.
-  void build(const Particles& p, PairList& pairs);
+  void build(const Particles& p, PairList& pairs, int nblocks);
 };
 
 // Reference O(n^2) search (tests only): all pairs i<j with distance < ri + rj + skin, sorted.

@@ -20,10 +20,9 @@ struct System {
   std::vector<WallContactList> wall_contacts;  // one per wall
   NeighborSearch search;
 
-  // Per-pair results of the last force pass (gathered into particle forces without races).
-  std::vector<Vec3> pair_force;     // force on the first particle
-  std::vector<Vec3> pair_torque_i;  // torque on the first particle
-  std::vector<Vec3> pair_torque_j;  // torque on the second particle
+  // Cross-block shares of the last force pass (see PairList): force and torque on the second particle.
+  std::vector<Vec3> cross_force;
+  std::vector<Vec3> cross_torque;
 
   Vec3 gravity;
   double dt = 0;

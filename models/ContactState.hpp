@@ -42,11 +42,13 @@ inline double beta_from_restitution(double e) {
 // Rotates the stored tangential vector onto the current tangent plane, keeping its length
 // (physics.md: "tangential history projected onto the current tangent plane").
 inline void project_to_tangent_plane(Vec3& xi, const Vec3& n) {
+  const double dn = dot(xi, n);
   const double len2 = norm2(xi);
-  if (len2 == 0.0) return;
-  xi -= n * dot(xi, n);
-  const double new2 = norm2(xi);
-  if (new2 > 0.0) xi *= std::sqrt(len2 / new2);
+  const double dn2 = dn * dn;
+  xi -= n * dn;
+  // Restore the length; skipped when the plane turned so little that the correction is below 1e-12
+  // (a sticking contact turns by far less than a microradian per step).
+  if (dn2 > 1e-12 * len2 && len2 > dn2) xi *= std::sqrt(len2 / (len2 - dn2));
 }
 
 }  // namespace gp

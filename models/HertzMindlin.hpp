@@ -19,6 +19,7 @@ struct HertzMindlin {
     double gstar = 0;  // effective shear modulus [Pa]
     double damp = 0;   // -2 sqrt(5/6) beta >= 0
     double mu = 0;     // sliding friction
+    double t_over_n = 0;  // sqrt(St/Sn) = sqrt(4 G*/E*): the tangential damping reuses sqrt(Sn m*)
     double mur = 0;    // rolling friction
     bool clip_attractive = false;  // clip Fn >= 0 (raises the effective restitution, see physics.md)
   };
@@ -29,6 +30,7 @@ struct HertzMindlin {
     p.gstar = 1.0 / ((2 - a.poisson) / a.shear() + (2 - b.poisson) / b.shear());
     p.damp = -2.0 * std::sqrt(5.0 / 6.0) * beta_from_restitution(ia.restitution);
     p.mu = ia.sliding_friction;
+    p.t_over_n = std::sqrt(4.0 * p.gstar / p.estar);
     p.mur = ia.rolling_friction;
     p.clip_attractive = clip;
     return p;
@@ -41,7 +43,8 @@ struct HertzMindlin {
     const double sn = 2.0 * p.estar * sq;
     const double st = 8.0 * p.gstar * sq;
     out.fn_el = (2.0 / 3.0) * sn * k.delta;
-    out.fn = out.fn_el + p.damp * std::sqrt(sn * k.mstar) * k.vn;
+    const double root = std::sqrt(sn * k.mstar);
+    out.fn = out.fn_el + p.damp * root * k.vn;
     if (p.clip_attractive && out.fn < 0) out.fn = 0;
     out.kt = st;
     project_to_tangent_plane(s.xi, k.n);
@@ -54,7 +57,7 @@ struct HertzMindlin {
       out.ft = ft_el * (cap / fte);
       s.xi = st > 0 ? out.ft * (-1.0 / st) : Vec3{};
     } else {
-      out.ft = ft_el - k.vt * (p.damp * std::sqrt(st * k.mstar));
+      out.ft = ft_el - k.vt * (p.damp * root * p.t_over_n);
     }
     return out;
   }

@@ -36,16 +36,25 @@ TEST_CASE("Neighbour list equals brute force on random polydisperse configuratio
     NeighborSearch ns;
     ns.skin = 1e-4 * (1 + trial);
     PairList pl;
-    ns.build(p, pl);
+    ns.build(p, pl, 1 + trial % 3);
     CHECK(list_pairs(pl) == brute_force_pairs(p, ns.skin));
-    // Transpose consistency: each pair appears once in its second particle's list.
-    std::size_t count = 0;
-    for (int i = 0; i < n; ++i)
-      for (int q = pl.t_offset[i]; q < pl.t_offset[i + 1]; ++q) {
-        CHECK(pl.second[pl.t_pair[q]] == i);
-        ++count;
+    // Blocks: every pair whose particles are in different blocks has one cross slot, and only those.
+    std::vector<int> block_of(n);
+    for (int b = 0; b < pl.nblocks(); ++b)
+      for (int i = pl.block[b]; i < pl.block[b + 1]; ++i) block_of[i] = b;
+    std::size_t cross = 0;
+    for (std::size_t k = 0; k < pl.size(); ++k) {
+      const bool is_cross = block_of[pl.first[k]] != block_of[pl.second[k]];
+      CHECK((pl.cross_slot[k] >= 0) == is_cross);
+      if (is_cross) {
+        CHECK(pl.cross_pair[pl.cross_slot[k]] == int(k));
+        const int b = block_of[pl.second[k]];
+        CHECK(pl.cross_slot[k] >= pl.cross_offset[b]);
+        CHECK(pl.cross_slot[k] < pl.cross_offset[b + 1]);
+        ++cross;
       }
-    CHECK(count == pl.size());
+    }
+    CHECK(cross == pl.cross_pair.size());
   }
 }
 
@@ -64,26 +73,26 @@ TEST_CASE("Neighbour list stays complete over many steps of a dynamic bed; histo
   s.dt = 2e-6;
   start(s, *k, 1e-4);
   long rebuilds0 = s.search.rebuilds;
+  int nonzero = 0, kept = 0;
   for (int n = 0; n < 3000; ++n) {
     step(s, *k);
     if (n % 100 == 0) {
       // All pairs actually in contact must be in the list (the skin covers movement since the rebuild).
       auto contact = brute_force_pairs(s.p, 0.0);
       REQUIRE(covers(list_pairs(s.pairs), contact));
+      // A pair in contact over a rebuild keeps its tangential history (merge on sorted pairs).
+      PairList before = s.pairs;
+      rebuild_neighbors(s);
+      for (std::size_t q = 0; q < before.size(); ++q) {
+        if (norm2(before.state[q].xi) == 0) continue;
+        ++nonzero;
+        const int i = before.first[q], j = before.second[q];
+        for (int r = s.pairs.offset[i]; r < s.pairs.offset[i + 1]; ++r)
+          if (s.pairs.second[r] == j && norm2(s.pairs.state[r].xi - before.state[q].xi) == 0) ++kept;
+      }
     }
   }
   CHECK(s.search.rebuilds > rebuilds0 + 5);
-  // A pair in contact over a rebuild keeps its tangential history (merge on sorted pairs).
-  PairList before = s.pairs;
-  rebuild_neighbors(s);
-  int kept = 0, nonzero = 0;
-  for (std::size_t q = 0; q < before.size(); ++q) {
-    if (norm2(before.state[q].xi) == 0) continue;
-    ++nonzero;
-    const int i = before.first[q], j = before.second[q];
-    for (int r = s.pairs.offset[i]; r < s.pairs.offset[i + 1]; ++r)
-      if (s.pairs.second[r] == j && norm2(s.pairs.state[r].xi - before.state[q].xi) == 0) ++kept;
-  }
-  CHECK(nonzero > 0);
+  CHECK(nonzero > 10);
   CHECK(kept == nonzero);
 }

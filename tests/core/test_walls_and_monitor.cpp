@@ -1,0 +1,201 @@
+// Wall motion stages, rolling resistance, the insertion generator, and the stability monitor.
+#include <catch2/catch.hpp>
+#include <filesystem>
+#include <hdf5.h>
+#include <sstream>
+
+#include "core/JsonReader.hpp"
+#include "core/SceneRunner.hpp"
+#include "core/TimeStep.hpp"
+#include "generators/RandomInsertion.hpp"
+#include "scenes/SceneTypes.hpp"
+#include "tests/TestSystems.hpp"
+
+using namespace gp;
+using namespace gp::test;
+
+TEST_CASE("Wall stages: move until a coordinate, hold, move back; move until a force", "[walls][motion]") {
+  Interaction ia;
+  ia.restitution = 0.5;
+  System s = one_material_system(glass(), ia);
+  Wall w;
+  w.type = Wall::Type::Plane;
+  w.normal = {0, 0, -1};
+  w.point = w.initial_point = w.motion.stage_start = {0, 0, 0.01};
+  MotionStage a, h, back;
+  a.kind = MotionStage::Kind::Move;
+  a.velocity = {0, 0, -0.1};
+  a.until = MotionStage::Until::Coordinate;
+  a.axis = 2;
+  a.value = 0.004;
+  h.kind = MotionStage::Kind::Hold;
+  h.until = MotionStage::Until::Time;
+  h.value = 0.01;
+  back.kind = MotionStage::Kind::MoveBack;
+  back.speed = 0.2;
+  w.motion.stages = {a, h, back};
+  s.walls.push_back(w);
+  s.dt = 1e-5;
+  double t_reach = -1, t_hold_end = -1;
+  for (int n = 0; n < 20000 && !s.walls[0].motion.done(); ++n) {
+    const int before = s.walls[0].motion.current;
+    move_walls(s);
+    s.time += s.dt;
+    advance_wall_stages(s);
+    if (before == 0 && s.walls[0].motion.current == 1) t_reach = s.time;
+    if (before == 1 && s.walls[0].motion.current == 2) t_hold_end = s.time;
+  }
+  CHECK(s.walls[0].motion.done());
+  CHECK(t_reach == Approx(0.06).epsilon(1e-6));                 // 6 mm at 0.1 m/s, landing exactly on z
+  CHECK(t_hold_end - t_reach == Approx(0.01).epsilon(1e-6));
+  CHECK(s.walls[0].point.z == Approx(0.01).epsilon(1e-12));    // back where it started
+  CHECK(s.time - t_hold_end == Approx(0.03).margin(2e-5));     // 6 mm at 0.2 m/s
+
+  // Punch pressing a sphere on the floor until the force exceeds 0.05 N.
+  System q = one_material_system(glass(), ia);
+  const double R = 1e-3;
+  q.p.add({0, 0, R}, R, 2500, 0);
+  q.gravity = {};
+  Wall floor;
+  floor.type = Wall::Type::Plane;
+  floor.normal = {0, 0, 1};
+  Wall punch;
+  punch.type = Wall::Type::Plane;
+  punch.normal = {0, 0, -1};
+  punch.point = punch.initial_point = punch.motion.stage_start = {0, 0, 2 * R};
+  MotionStage press;
+  press.kind = MotionStage::Kind::Move;
+  press.velocity = {0, 0, -1e-3};
+  press.until = MotionStage::Until::Force;
+  press.value = 0.05;
+  punch.motion.stages = {press};
+  q.walls = {floor, punch};
+  auto k = kernel(q);
+  q.dt = 0.05 * rayleigh_time_step(q);
+  start(q, *k, 0.1 * R);
+  for (int n = 0; n < 2000000 && !q.walls[1].motion.done(); ++n) step(q, *k);
+  REQUIRE(q.walls[1].motion.done());
+  CHECK(q.walls[1].normal_force >= 0.05);
+  CHECK(q.walls[1].normal_force < 0.0505);
+}
+
+TEST_CASE("Rolling resistance decelerates a rolling sphere at 5/7 mu_r g", "[contact][rolling]") {
+  // A sphere rolling without slip on a plane under a resisting moment mu_r m g R:
+  //   a = -mu_r g / (1 + I/(m R^2)) = -5/7 mu_r g (both rolling models, while the spring one slips).
+  for (const std::string model : {"constant_torque", "elastic_plastic"}) {
+    Interaction ia;
+    ia.restitution = 0.3;
+    ia.sliding_friction = 0.8;
+    ia.rolling_friction = 0.05;
+    Material soft{"soft", 2500, 1e7, 0.3};
+    System s = one_material_system(soft, ia);
+    s.gravity = {0, 0, -9.81};
+    const double R = 1e-3;
+    Wall floor;
+    floor.type = Wall::Type::Plane;
+    floor.normal = {0, 0, 1};
+    s.walls.push_back(floor);
+    s.p.add({0, 0, R * 0.999}, R, 2500, 0);
+    auto k = kernel(s, "hertz_mindlin", model);
+    s.dt = 0.05 * rayleigh_time_step(s);
+    start(s, *k, 0.1 * R);
+    for (int n = 0; n < 20000; ++n) step(s, *k);  // come to rest on the floor
+    const double v0 = 0.05;
+    s.p.v[0] = {v0, 0, s.p.v[0].z};
+    s.p.w[0] = {0, v0 / R, 0};
+    const double t0 = s.time;
+    for (int n = 0; n < 20000; ++n) step(s, *k);
+    const double a = (s.p.v[0].x - v0) / (s.time - t0);
+    INFO(model << ": deceleration " << a);
+    CHECK(a == Approx(-5.0 / 7.0 * 0.05 * 9.81).epsilon(0.03));
+  }
+}
+
+TEST_CASE("Random insertion: no overlaps, inside the region, same seed same spheres", "[generators]") {
+  InsertionSpec ins;
+  ins.count = 2000;
+  ins.density = 2500;
+  ins.size.kind = SizeDistribution::Kind::Normal;
+  ins.size.a = 5e-4;
+  ins.size.b = 5e-5;
+  ins.size.min = 3.5e-4;
+  ins.size.max = 6.5e-4;
+  ins.region.kind = InsertionRegion::Kind::Cylinder;
+  ins.region.radius = 0.01;
+  ins.region.zmin = 0;
+  ins.region.zmax = 0.03;
+  ins.seed = 42;
+  Particles a, b, c;
+  insert_random(ins, a);
+  insert_random(ins, b);
+  ins.seed = 43;
+  insert_random(ins, c);
+  REQUIRE(a.size() == 2000);
+  CHECK(a.x.size() == b.x.size());
+  bool same = true, differs = false;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    same = same && norm2(a.x[i] - b.x[i]) == 0 && a.r[i] == b.r[i];
+    differs = differs || norm2(a.x[i] - c.x[i]) > 0;
+  }
+  CHECK(same);
+  CHECK(differs);
+  CHECK(brute_force_pairs(a, 0.0).empty());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    CHECK(std::hypot(a.x[i].x, a.x[i].y) + a.r[i] <= 0.01 + 1e-15);
+    CHECK(a.x[i].z - a.r[i] >= 0);
+    CHECK(a.x[i].z + a.r[i] <= 0.03);
+    CHECK(a.r[i] >= 3.5e-4);
+    CHECK(a.r[i] <= 6.5e-4);
+  }
+}
+
+namespace {
+const char* kUnstableScene = R"({
+  "scene": "generic",
+  "materials": [{"name": "m", "density_kg_m3": 2500, "young_Pa": 1e7, "poisson": 0.3}],
+  "interactions": [{"materials": ["m", "m"], "restitution": 0.9, "sliding_friction": 0.3}],
+  "particles": {"generator": "random_insertion", "count": 300, "material": "m", "seed": 3,
+                "radius_m": {"distribution": "constant", "value_m": 0.0005},
+                "region": {"type": "box", "min_m": [0, 0, 0], "max_m": [0.01, 0.01, 0.01]}},
+  "walls": [{"name": "box", "type": "box", "material": "m", "min_m": [0, 0, 0], "max_m": [0.01, 0.01, 0.01]}],
+  "time_step": {"fraction_of_critical": FRACTION, "allow_large_time_step": true},
+  "stop": {"time_s": 0.05},
+  "output": {"progress_interval_s": 1000}
+})";
+}  // namespace
+
+TEST_CASE("A run that goes unstable stops with exit code 3, a diagnosis and the last good state", "[monitor]") {
+  for (const char* fraction : {"0.2", "5.0"}) {
+    std::string text = kUnstableScene;
+    text.replace(text.find("FRACTION"), 8, fraction);
+    const SceneSpec spec = read_scene_text(text, "unstable.json");
+    BuiltScene b = build_scene(spec, make_scene_controller(spec));
+    RunOptions opt;
+    opt.out_dir = (std::filesystem::temp_directory_path() / ("gp_monitor_" + std::string(fraction))).string();
+    opt.quiet = true;
+    std::ostringstream log;
+    const RunOutcome r = run_scene(spec, b, opt, log);
+    INFO("fraction " << fraction << "\n" << log.str());
+    if (std::string(fraction) == "0.2") {
+      CHECK(r.exit_code == 0);
+      continue;
+    }
+    CHECK(r.exit_code == 3);
+    CHECK((r.diagnosis.find("overlap") != std::string::npos || r.diagnosis.find("kinetic energy") != std::string::npos ||
+           r.diagnosis.find("non-finite") != std::string::npos));
+    CHECK(r.diagnosis.find("at step") != std::string::npos);
+    CHECK(r.diagnosis.find("particle") != std::string::npos);
+    // The results file is readable and holds the last good state, all finite.
+    hid_t f = H5Fopen((opt.out_dir + "/results.h5").c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+    REQUIRE(f >= 0);
+    hid_t g = H5Gopen2(f, "snapshots/1", H5P_DEFAULT);
+    REQUIRE(g >= 0);
+    hid_t d = H5Dopen2(g, "position_m", H5P_DEFAULT);
+    std::vector<double> x(300 * 3);
+    REQUIRE(H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, x.data()) >= 0);
+    for (double v : x) CHECK(std::isfinite(v));
+    H5Dclose(d);
+    H5Gclose(g);
+    H5Fclose(f);
+  }
+}
