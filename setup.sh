@@ -1,0 +1,34 @@
+#!/usr/bin/env bash
+# granupress set-up: installs the Debian packages it needs (when missing), builds in Release, and
+# runs the default scene. Usage:
+#   ./setup.sh            install + build + run the default scene
+#   ./setup.sh --test     install + build + run the test suite (ctest)
+#   ./setup.sh --build    install + build only
+set -euo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")"
+mode="${1:-run}"
+
+# Debian packages: compiler and CMake, the libraries, and the tools the tests and benchmarks use.
+packages=(build-essential cmake git libeigen3-dev libsundials-dev libhdf5-dev hdf5-tools nlohmann-json3-dev
+          catch2 libcli11-dev libomp-dev)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "setup: installing ${missing[*]}"
+  sudo_cmd=""
+  [ "$(id -u)" -ne 0 ] && sudo_cmd="sudo"
+  $sudo_cmd apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $sudo_cmd apt-get install -y -qq "${missing[@]}"
+fi
+
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release > build.log 2>&1 || { cat build.log; exit 1; }
+cmake --build build -j"$(nproc)" 2>&1 | tee -a build.log | grep -E "error|warning" || true
+[ "${PIPESTATUS[0]}" -eq 0 ] || { echo "setup: build failed, see build.log"; exit 1; }
+
+case "$mode" in
+  --test) cd build && ctest --output-on-failure -j"$(nproc)" ;;
+  --build) echo "setup: built build/granupress" ;;
+  *) ./build/granupress run scenes/die_pressing/loose_spheres.json --out out/loose_spheres ;;
+esac
