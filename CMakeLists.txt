@@ -11,6 +11,12 @@ endif()
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG -fno-math-errno")
 
 option(GRANUPRESS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+# The contact law runs as a SIMD loop over batches of contacts: building for the machine's own
+# vector width (AVX2/AVX-512) is what makes that pay. Turn off for a portable binary.
+option(GRANUPRESS_NATIVE "Optimise for this machine's CPU (-march=native)" ON)
+if(GRANUPRESS_NATIVE)
+  add_compile_options(-march=native)
+endif()
 
 # Each dependency names the Debian package that provides it, so a failed configure says what to install.
 macro(gp_require pkg debian)

@@ -28,7 +28,8 @@ cmake --build build -j"$(nproc)" 2>&1 | tee -a build.log | grep -E "error|warnin
 [ "${PIPESTATUS[0]}" -eq 0 ] || { echo "setup: build failed, see build.log"; exit 1; }
 
 case "$mode" in
-  --test) cd build && ctest --output-on-failure -j"$(nproc)" ;;
+  # Tests run one at a time: each one uses all cores through OpenMP.
+  --test) cd build && ctest --output-on-failure ;;
   --build) echo "setup: built build/granupress" ;;
   *) ./build/granupress run scenes/die_pressing/loose_spheres.json --out out/loose_spheres ;;
 esac

@@ -42,6 +42,7 @@ System bench_system() {
   floor.normal = {0, 0, 1};
   s.walls = {die, floor};
   s.search.skin = kSkin;
+  s.sort_particles = true;
   return s;
 }
 

@@ -1,5 +1,7 @@
 #include "core/ForceKernel.hpp"
 
+#include "core/ContactBatch.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -30,6 +32,7 @@ class ContactForceKernel final : public ForceKernel {
     Particles& p = s.p;
     PairList& pl = s.pairs;
     const int nb = pl.nblocks();
+    if (int(batches_.size()) < nb) batches_.resize(nb);  // once per thread count, not per step
     s.cross_force.resize(pl.cross_pair.size());
     s.cross_torque.resize(pl.cross_pair.size());
     const double dt = s.dt;
@@ -61,12 +64,40 @@ class ContactForceKernel final : public ForceKernel {
         f[i] = g * m[i];
         t[i] = Vec3{};
       }
+      ContactBatch<Elastic>& batch = batches_[b];
+      batch.n = 0;
+      // Scatter a full batch: history back, forces and torques to both particles, in pair order.
+      auto flush = [&] {
+        batch.evaluate(prm, dt);
+        for (int l = 0; l < batch.n; ++l) {
+          const int k = batch.pair[l], i = batch.pi[l], j = batch.pj[l];
+          st[k].xi = {batch.xix[l], batch.xiy[l], batch.xiz[l]};
+          const Vec3 n{batch.nx[l], batch.ny[l], batch.nz[l]};
+          const Vec3 ft{batch.ftx[l], batch.fty[l], batch.ftz[l]};
+          const Vec3 fi = ft - n * batch.fn[l];
+          // Torques from the tangential force: r_i n x Ft on i, r_j n x Ft on j (both same sign).
+          const Vec3 nxft = cross(n, ft);
+          Vec3 ti = nxft * r[i], tj = nxft * r[j];
+          if constexpr (Rolling::kActive) {
+            const ContactForce c{batch.fn[l], batch.fn_el[l], batch.kt[l], ft};
+            Rolling::torque(prm[batch.prm[l]], batch.kinematics(l), c, st[k], w[i], w[j], r[i], r[j], dt, ti, tj);
+          }
+          f[i] += fi;
+          t[i] += ti;
+          if (slot[k] < 0) {
+            f[j] -= fi;
+            t[j] += tj;
+          } else {
+            cf[slot[k]] = fi;
+            ct[slot[k]] = tj;
+          }
+        }
+        batch.n = 0;
+      };
       for (int i = i0; i < i1; ++i) {
-        // Particle i's data and force accumulators stay in registers over its pairs.
         const Vec3 xi = x[i], vi = v[i], wri = w[i] * r[i];
         const double ri = r[i], mi = m[i];
-        const Params* __restrict prow = prm + mat[i] * nm;
-        Vec3 fsum{}, tsum{};
+        const int prow = mat[i] * nm;
         for (int k = off[i]; k < off[i + 1]; ++k) {
           const int j = second[k];
           const Vec3 d = x[j] - xi;
@@ -88,26 +119,11 @@ class ContactForceKernel final : public ForceKernel {
           const Vec3 vrel = vi - v[j] + cross(wri + w[j] * r[j], ck.n);
           ck.vn = dot(vrel, ck.n);
           ck.vt = vrel - ck.n * ck.vn;
-          const Params& pp = prow[mat[j]];
-          const ContactForce c = Elastic::force(pp, ck, st[k], dt);
-          const Vec3 fi = c.ft - ck.n * c.fn;
-          // Torques from the tangential force: r_i n x Ft on i, r_j n x Ft on j (both same sign).
-          const Vec3 nxft = cross(ck.n, c.ft);
-          Vec3 ti = nxft * ri, tj = nxft * r[j];
-          if constexpr (Rolling::kActive) Rolling::torque(pp, ck, c, st[k], w[i], w[j], ri, r[j], dt, ti, tj);
-          fsum += fi;
-          tsum += ti;
-          if (slot[k] < 0) {
-            f[j] -= fi;
-            t[j] += tj;
-          } else {
-            cf[slot[k]] = fi;
-            ct[slot[k]] = tj;
-          }
+          batch.push(k, i, j, prow + mat[j], ck, st[k].xi);
+          if (batch.n == ContactBatch<Elastic>::kSize) flush();
         }
-        f[i] += fsum;
-        t[i] += tsum;
       }
+      flush();
     }
     s.contacts_pp = contacts;
 
@@ -151,7 +167,7 @@ class ContactForceKernel final : public ForceKernel {
       ck.vn = dot(vrel, ck.n);
       ck.vt = vrel - ck.n * ck.vn;
       const Params& pp = params_[p.material[i] * nm_ + wm];
-      const ContactForce cf = Elastic::force(pp, ck, wl.state[c], dt);
+      const ContactForce cf = Elastic::force(pp, ck, wl.state[c].xi, dt);
       const Vec3 fp = cf.ft - ck.n * cf.fn;
       Vec3 ti = cross(ck.n, cf.ft) * p.r[i], tw{};
       if constexpr (Rolling::kActive) Rolling::torque(pp, ck, cf, wl.state[c], p.w[i], Vec3{}, p.r[i], 0.0, dt, ti, tw);
@@ -213,6 +229,7 @@ class ContactForceKernel final : public ForceKernel {
  private:
   int nm_;
   std::vector<Params> params_;
+  std::vector<ContactBatch<Elastic>> batches_;  // one per thread block
 };
 
 }  // namespace

@@ -115,7 +115,74 @@ void advance_wall_stages(System& s) {
   }
 }
 
+namespace {
+
+// Sorts the particles by the cell they lie in (cells of the neighbour grid, z slowest), and renumbers
+// pair and wall histories to match. A swapped pair flips the sign of its history (it is stored as
+// "i relative to j").
+void sort_particles(System& s) {
+  Particles& p = s.p;
+  const int n = int(p.size());
+  if (n < 2) return;
+  Vec3 lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
+  double rmax = 0;
+  for (int i = 0; i < n; ++i) {
+    rmax = std::max(rmax, p.r[i]);
+    for (int d = 0; d < 3; ++d) { lo[d] = std::min(lo[d], p.x[i][d]); hi[d] = std::max(hi[d], p.x[i][d]); }
+  }
+  const double h = 2 * rmax + s.search.skin;
+  const long nx = long((hi.x - lo.x) / h) + 1, ny = long((hi.y - lo.y) / h) + 1;
+  std::vector<long> key(n);
+  for (int i = 0; i < n; ++i)
+    key[i] = (long((p.x[i].z - lo.z) / h) * ny + long((p.x[i].y - lo.y) / h)) * nx + long((p.x[i].x - lo.x) / h);
+  std::vector<int> order(n);
+  for (int i = 0; i < n; ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return key[a] < key[b]; });
+  bool identity = true;
+  for (int i = 0; i < n && identity; ++i) identity = order[i] == i;
+  if (identity) return;
+  std::vector<int> inv(n);
+  for (int k = 0; k < n; ++k) inv[order[k]] = k;
+  p.permute(order);
+
+  // Pair histories in the new numbering, sorted by (first, second), as the merge in build() expects.
+  PairList& pl = s.pairs;
+  struct Entry { int a, b; ContactState st; };
+  std::vector<Entry> e;
+  e.reserve(pl.size());
+  for (std::size_t k = 0; k < pl.size(); ++k) {
+    const ContactState& c = pl.state[k];
+    if (norm2(c.xi) == 0 && norm2(c.mr) == 0) continue;  // nothing to carry over
+    int a = inv[pl.first[k]], b = inv[pl.second[k]];
+    ContactState st = c;
+    if (a > b) { std::swap(a, b); st.xi = -st.xi; st.mr = -st.mr; }
+    e.push_back({a, b, st});
+  }
+  std::sort(e.begin(), e.end(), [](const Entry& u, const Entry& v) { return u.a < v.a || (u.a == v.a && u.b < v.b); });
+  pl.offset.assign(n + 1, 0);
+  pl.first.resize(e.size());
+  pl.second.resize(e.size());
+  pl.state.resize(e.size());
+  for (std::size_t k = 0; k < e.size(); ++k) {
+    pl.offset[e[k].a + 1]++;
+    pl.first[k] = e[k].a;
+    pl.second[k] = e[k].b;
+    pl.state[k] = e[k].st;
+  }
+  for (int i = 0; i < n; ++i) pl.offset[i + 1] += pl.offset[i];
+
+  for (WallContactList& wl : s.wall_contacts) {
+    std::vector<std::pair<int, ContactState>> c(wl.particle.size());
+    for (std::size_t q = 0; q < c.size(); ++q) c[q] = {inv[wl.particle[q]], wl.state[q]};
+    std::sort(c.begin(), c.end(), [](const auto& u, const auto& v) { return u.first < v.first; });
+    for (std::size_t q = 0; q < c.size(); ++q) { wl.particle[q] = c[q].first; wl.state[q] = c[q].second; }
+  }
+}
+
+}  // namespace
+
 void rebuild_neighbors(System& s) {
+  if (s.sort_particles) sort_particles(s);
   s.search.build(s.p, s.pairs, omp_get_max_threads());
   const double skin = s.search.skin;
   s.wall_contacts.resize(s.walls.size());

@@ -18,12 +18,13 @@ struct Particles {
   std::vector<double> inv_m;      // 1/mass [1/kg]
   std::vector<double> inv_inertia;  // 1/(2/5 m r^2) [1/(kg m^2)]
   std::vector<int> material;      // index into the scene's material list
+  std::vector<int> id;            // the particle's number as created (storage order changes when sorted)
 
   std::size_t size() const { return x.size(); }
 
   void reserve(std::size_t n) {
     x.reserve(n); v.reserve(n); w.reserve(n); f.reserve(n); t.reserve(n);
-    r.reserve(n); m.reserve(n); inv_m.reserve(n); inv_inertia.reserve(n); material.reserve(n);
+    r.reserve(n); m.reserve(n); inv_m.reserve(n); inv_inertia.reserve(n); material.reserve(n); id.reserve(n);
   }
 
   // Adds a solid sphere of uniform density.
@@ -34,6 +35,17 @@ struct Particles {
     r.push_back(radius); m.push_back(mass); inv_m.push_back(1.0 / mass);
     inv_inertia.push_back(1.0 / (0.4 * mass * radius * radius));
     material.push_back(mat);
+    id.push_back(int(id.size()));
+  }
+
+  // Reorders storage: new slot k holds old particle order[k].
+  void permute(const std::vector<int>& order) {
+    auto apply = [&](auto& a) {
+      auto old = a;
+      for (std::size_t k = 0; k < order.size(); ++k) a[k] = old[order[k]];
+    };
+    apply(x); apply(v); apply(w); apply(f); apply(t);
+    apply(r); apply(m); apply(inv_m); apply(inv_inertia); apply(material); apply(id);
   }
 };
 

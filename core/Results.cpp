@@ -138,13 +138,21 @@ void Results::snapshot(double time, const Particles& p, const std::string& label
   hid_t f = open_file(h5_path());
   hid_t g = H5Gcreate2(f, ("snapshots/" + std::to_string(k)).c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
   const std::size_t n = p.size();
-  static_assert(sizeof(Vec3) == 3 * sizeof(double));
-  write_dataset(g, "position_m", &p.x[0].x, n, 3);
-  write_dataset(g, "velocity_m_s", &p.v[0].x, n, 3);
-  write_dataset(g, "angular_velocity_rad_s", &p.w[0].x, n, 3);
-  write_dataset(g, "radius_m", p.r.data(), n, 1);
-  std::vector<double> mat(p.material.begin(), p.material.end());
-  write_dataset(g, "material", mat.data(), n, 1);
+  // Written in the order particles were created (storage is sorted in space during a run).
+  std::vector<std::size_t> slot(n);
+  for (std::size_t k = 0; k < n; ++k) slot[p.id[k]] = k;
+  std::vector<double> vec(3 * n), sca(n);
+  auto put3 = [&](const std::vector<Vec3>& a, const char* name) {
+    for (std::size_t q = 0; q < n; ++q) { vec[3 * q] = a[slot[q]].x; vec[3 * q + 1] = a[slot[q]].y; vec[3 * q + 2] = a[slot[q]].z; }
+    write_dataset(g, name, vec.data(), n, 3);
+  };
+  put3(p.x, "position_m");
+  put3(p.v, "velocity_m_s");
+  put3(p.w, "angular_velocity_rad_s");
+  for (std::size_t q = 0; q < n; ++q) sca[q] = p.r[slot[q]];
+  write_dataset(g, "radius_m", sca.data(), n, 1);
+  for (std::size_t q = 0; q < n; ++q) sca[q] = p.material[slot[q]];
+  write_dataset(g, "material", sca.data(), n, 1);
   attr_double(g, "time_s", time);
   if (!label.empty()) attr_string(g, "label", label);
   H5Gclose(g);

@@ -64,6 +64,7 @@ BuiltScene build_scene(const SceneSpec& spec, std::unique_ptr<SceneController> c
   s.interactions = spec.interactions;
   s.walls = spec.walls;
   s.gravity = spec.gravity;
+  s.sort_particles = true;
   Diagnostics d;
   d.file = spec.file;
   try {
@@ -178,7 +179,7 @@ RunOutcome run_scene(const SceneSpec& spec, BuiltScene& b, const RunOptions& opt
       // 1. Finite positions and velocities.
       for (std::size_t i = 0; i < s.p.size(); ++i)
         if (!isfinite(s.p.x[i]) || !isfinite(s.p.v[i]) || !isfinite(s.p.w[i])) {
-          fail("particle " + std::to_string(i) + " has a non-finite position or velocity at step " + std::to_string(s.step) +
+          fail("particle " + std::to_string(s.p.id[i]) + " has a non-finite position or velocity at step " + std::to_string(s.step) +
                " (t = " + std::to_string(s.time) + " s)");
           return outcome.wall_seconds = elapsed(), outcome;
         }
@@ -189,7 +190,7 @@ RunOutcome run_scene(const SceneSpec& spec, BuiltScene& b, const RunOptions& opt
         const int i = s.pairs.first[q], j = s.pairs.second[q];
         const double delta = s.p.r[i] + s.p.r[j] - norm(s.p.x[j] - s.p.x[i]);
         const double f = delta / std::min(s.p.r[i], s.p.r[j]);
-        if (f > worst) { worst = f; wi = i; wj = j; }
+        if (f > worst) { worst = f; wi = s.p.id[i]; wj = s.p.id[j]; }
       }
       for (std::size_t w = 0; w < s.walls.size(); ++w)
         for (int i : s.wall_contacts[w].particle) {
@@ -197,7 +198,7 @@ RunOutcome run_scene(const SceneSpec& spec, BuiltScene& b, const RunOptions& opt
           Vec3 n;
           if (s.walls[w].distance(s.p.x[i], dist, n) && (s.p.r[i] - dist) / s.p.r[i] > worst) {
             worst = (s.p.r[i] - dist) / s.p.r[i];
-            wi = i;
+            wi = s.p.id[i];
             wj = -1 - int(w);
           }
         }
@@ -219,7 +220,7 @@ RunOutcome run_scene(const SceneSpec& spec, BuiltScene& b, const RunOptions& opt
           if (norm2(s.p.v[i]) > norm2(s.p.v[fast])) fast = i;
         std::ostringstream m;
         m << "kinetic energy " << ek << " J exceeds twice the energy put in (" << avail << " J) at step " << s.step
-          << " (t = " << s.time << " s): the integration is unstable; fastest particle " << fast << " at "
+          << " (t = " << s.time << " s): the integration is unstable; fastest particle " << s.p.id[fast] << " at "
           << norm(s.p.v[fast]) << " m/s; time step " << s.dt << " s is " << b.ts.fraction << " of the limit";
         fail(m.str());
         return outcome.wall_seconds = elapsed(), outcome;

@@ -24,6 +24,10 @@ struct System {
   std::vector<Vec3> cross_force;
   std::vector<Vec3> cross_torque;
 
+  // Sort particles in space (cell order) at each neighbour rebuild, so that neighbours are near in
+  // memory. Scenes switch it on; tests that follow particles by index leave it off.
+  bool sort_particles = false;
+
   Vec3 gravity;
   double dt = 0;
   double time = 0;

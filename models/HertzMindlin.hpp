@@ -21,7 +21,7 @@ struct HertzMindlin {
     double mu = 0;     // sliding friction
     double t_over_n = 0;  // sqrt(St/Sn) = sqrt(4 G*/E*): the tangential damping reuses sqrt(Sn m*)
     double mur = 0;    // rolling friction
-    bool clip_attractive = false;  // clip Fn >= 0 (raises the effective restitution, see physics.md)
+    double fn_floor = -1e300;  // 0 clips Fn >= 0 (raises the effective restitution, see physics.md)
   };
 
   static Params make(const Material& a, const Material& b, const Interaction& ia, bool clip) {
@@ -32,12 +32,12 @@ struct HertzMindlin {
     p.mu = ia.sliding_friction;
     p.t_over_n = std::sqrt(4.0 * p.gstar / p.estar);
     p.mur = ia.rolling_friction;
-    p.clip_attractive = clip;
+    p.fn_floor = clip ? 0.0 : -1e300;
     return p;
   }
 
-  // Updates xi (history) and returns the force on i.
-  static inline ContactForce force(const Params& p, const ContactKinematics& k, ContactState& s, double dt) {
+  // Updates xi (the tangential history) and returns the force on i.
+  static inline ContactForce force(const Params& p, const ContactKinematics& k, Vec3& xi, double dt) {
     ContactForce out;
     const double sq = std::sqrt(k.rstar * k.delta);  // contact radius a
     const double sn = 2.0 * p.estar * sq;
@@ -45,17 +45,17 @@ struct HertzMindlin {
     out.fn_el = (2.0 / 3.0) * sn * k.delta;
     const double root = std::sqrt(sn * k.mstar);
     out.fn = out.fn_el + p.damp * root * k.vn;
-    if (p.clip_attractive && out.fn < 0) out.fn = 0;
+    out.fn = out.fn > p.fn_floor ? out.fn : p.fn_floor;  // by value: vectorizes (std::max returns a reference)
     out.kt = st;
-    project_to_tangent_plane(s.xi, k.n);
-    s.xi += k.vt * dt;
-    Vec3 ft_el = s.xi * (-st);
-    const double cap = p.mu * std::max(out.fn, 0.0);  // an attractive (damping) normal force carries no friction
+    project_to_tangent_plane(xi, k.n);
+    xi += k.vt * dt;
+    Vec3 ft_el = xi * (-st);
+    const double cap = p.mu * (out.fn > 0 ? out.fn : 0.0);  // an attractive (damping) normal force carries no friction
     const double fte2 = norm2(ft_el);
     if (fte2 > cap * cap) {
       const double fte = std::sqrt(fte2);
       out.ft = ft_el * (cap / fte);
-      s.xi = st > 0 ? out.ft * (-1.0 / st) : Vec3{};
+      xi = st > 0 ? out.ft * (-1.0 / st) : Vec3{};
     } else {
       out.ft = ft_el - k.vt * (p.damp * root * p.t_over_n);
     }

@@ -16,7 +16,7 @@ struct LinearSpringDashpot {
     double kn = 0, ks = 0;  // [N/m]
     double damp = 0;        // -2 beta >= 0
     double mu = 0, mur = 0;
-    bool clip_attractive = false;
+    double fn_floor = -1e300;  // 0 clips Fn >= 0
   };
 
   static Params make(const Material&, const Material&, const Interaction& ia, bool clip) {
@@ -26,24 +26,24 @@ struct LinearSpringDashpot {
     p.damp = -2.0 * beta_from_restitution(ia.restitution);
     p.mu = ia.sliding_friction;
     p.mur = ia.rolling_friction;
-    p.clip_attractive = clip;
+    p.fn_floor = clip ? 0.0 : -1e300;
     return p;
   }
 
-  static inline ContactForce force(const Params& p, const ContactKinematics& k, ContactState& s, double dt) {
+  static inline ContactForce force(const Params& p, const ContactKinematics& k, Vec3& xi, double dt) {
     ContactForce out;
     out.fn_el = p.kn * k.delta;
     out.fn = out.fn_el + p.damp * std::sqrt(p.kn * k.mstar) * k.vn;
-    if (p.clip_attractive && out.fn < 0) out.fn = 0;
+    out.fn = out.fn > p.fn_floor ? out.fn : p.fn_floor;  // by value: vectorizes (std::max returns a reference)
     out.kt = p.ks;
-    project_to_tangent_plane(s.xi, k.n);
-    s.xi += k.vt * dt;
-    out.ft = s.xi * (-p.ks);
-    const double cap = p.mu * std::max(out.fn, 0.0);  // an attractive (damping) normal force carries no friction
+    project_to_tangent_plane(xi, k.n);
+    xi += k.vt * dt;
+    out.ft = xi * (-p.ks);
+    const double cap = p.mu * (out.fn > 0 ? out.fn : 0.0);  // an attractive (damping) normal force carries no friction
     const double ft2 = norm2(out.ft);
     if (ft2 > cap * cap) {
       out.ft *= cap / std::sqrt(ft2);
-      s.xi = p.ks > 0 ? out.ft * (-1.0 / p.ks) : Vec3{};
+      xi = p.ks > 0 ? out.ft * (-1.0 / p.ks) : Vec3{};
     }
     return out;
   }

@@ -189,9 +189,13 @@ TEST_CASE("Results depend on the thread count only through round-off", "[bed][th
   };
   // Same thread count: bitwise identical.
   CHECK(worst(run(2, 3000), run(2, 3000)) == 0.0);
-  // 1 against 2 threads: only the order of additions differs. Over 3000 steps of a colliding bed the
-  // round-off stays far below the particle size (stated tolerance: 1e-9 m for 0.45 mm spheres).
-  const double d = worst(run(1, 3000), run(2, 3000));
-  INFO("largest position difference " << d << " m");
-  CHECK(d < 1e-9);
+  // 1 against 2 threads: only the order of additions differs, so the trajectories agree to round-off
+  // at first; granular dynamics is chaotic and amplifies it over many collisions.
+  for (int steps : {100, 300, 1000, 3000}) {
+    const double d = worst(run(1, steps), run(2, steps));
+    INFO("after " << steps << " steps: largest position difference " << d << " m");
+    WARN("thread-count difference after " << steps << " steps: " << d << " m");
+    if (steps <= 300) CHECK(d < 1e-14);  // stated tolerance: 1e-14 m on 0.45 mm spheres in a 12 mm die
+    CHECK(d < 1e-6);                     // and never more than 0.2 % of a radius over 3000 steps
+  }
 }

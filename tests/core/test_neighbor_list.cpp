@@ -1,6 +1,7 @@
 // The Verlet/cell neighbour list equals a brute-force n^2 search, before and after many steps, and
 // contact history survives rebuilds.
 #include <catch2/catch.hpp>
+#include <map>
 #include <random>
 
 #include "tests/TestSystems.hpp"
@@ -58,7 +59,7 @@ TEST_CASE("Neighbour list equals brute force on random polydisperse configuratio
   }
 }
 
-TEST_CASE("Neighbour list stays complete over many steps of a dynamic bed; history survives rebuilds", "[neighbor]") {
+TEST_CASE("Neighbour list stays complete over many steps of a dynamic bed, history survives rebuilds", "[neighbor]") {
   Interaction ia;
   ia.restitution = 0.5;
   ia.sliding_friction = 0.5;
@@ -68,6 +69,7 @@ TEST_CASE("Neighbour list stays complete over many steps of a dynamic bed; histo
   std::uniform_real_distribution<double> u(-1, 1);
   for (int i = 0; i < 400; ++i) s.p.add({0.004 * u(g), 0.004 * u(g), 0.004 * u(g)}, 3e-4 + 1e-4 * u(g), 2500, 0, {0.5 * u(g), 0.5 * u(g), 0.5 * u(g)});
   s.gravity = {};
+  s.sort_particles = true;  // storage is re-sorted at every rebuild: histories must follow
   // Spheres randomly placed overlap: that is fine here, they fly apart and collide.
   auto k = kernel(s);
   s.dt = 2e-6;
@@ -80,15 +82,25 @@ TEST_CASE("Neighbour list stays complete over many steps of a dynamic bed; histo
       // All pairs actually in contact must be in the list (the skin covers movement since the rebuild).
       auto contact = brute_force_pairs(s.p, 0.0);
       REQUIRE(covers(list_pairs(s.pairs), contact));
-      // A pair in contact over a rebuild keeps its tangential history (merge on sorted pairs).
-      PairList before = s.pairs;
+      // A pair in contact over a rebuild keeps its tangential history (merge on sorted pairs), also
+      // when the storage is re-sorted (pairs are compared by particle id, history oriented by id).
+      auto oriented = [&](const PairList& pl, const std::vector<int>& id) {
+        std::map<std::pair<int, int>, Vec3> out;
+        for (std::size_t q = 0; q < pl.size(); ++q) {
+          const int a = id[pl.first[q]], b = id[pl.second[q]];
+          if (norm2(pl.state[q].xi) == 0) continue;
+          out[{std::min(a, b), std::max(a, b)}] = a < b ? pl.state[q].xi : -pl.state[q].xi;
+        }
+        return out;
+      };
+      const auto before = oriented(s.pairs, s.p.id);
+      s.p.x[0] += Vec3{1e-12, 0, 0};  // any change: the sort may renumber
       rebuild_neighbors(s);
-      for (std::size_t q = 0; q < before.size(); ++q) {
-        if (norm2(before.state[q].xi) == 0) continue;
+      const auto after = oriented(s.pairs, s.p.id);
+      for (const auto& [key, xi] : before) {
         ++nonzero;
-        const int i = before.first[q], j = before.second[q];
-        for (int r = s.pairs.offset[i]; r < s.pairs.offset[i + 1]; ++r)
-          if (s.pairs.second[r] == j && norm2(s.pairs.state[r].xi - before.state[q].xi) == 0) ++kept;
+        auto it = after.find(key);
+        if (it != after.end() && norm2(it->second - xi) == 0) ++kept;
       }
     }
   }

@@ -14,7 +14,7 @@
 using namespace gp;
 using namespace gp::test;
 
-TEST_CASE("Wall stages: move until a coordinate, hold, move back; move until a force", "[walls][motion]") {
+TEST_CASE("Wall stages: move until a coordinate, hold, move back, move until a force", "[walls][motion]") {
   Interaction ia;
   ia.restitution = 0.5;
   System s = one_material_system(glass(), ia);

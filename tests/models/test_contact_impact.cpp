@@ -120,7 +120,7 @@ ImpactResult wall_impact(bool cylinder, double e, double v) {
   double t_start = -1, prev = -1;
   for (int n = 0; n < 20000; ++n) {
     step(s, *k);
-    double dist;
+    double dist = 0;
     Vec3 nn;
     s.walls[0].distance(s.p.x[0], dist, nn);
     const double delta = R - dist;

@@ -23,19 +23,19 @@ TEST_CASE("Mindlin no-slip stiffness while sticking, Coulomb cap while sliding",
   const double st = 8 * p.gstar * a, fn = 4.0 / 3.0 * p.estar * std::sqrt(rstar) * std::pow(delta, 1.5);
   ContactForce cf{};
   int n = 0;
-  for (; n < 10; ++n) cf = HertzMindlin::force(p, k, s, dt);
+  for (; n < 10; ++n) cf = HertzMindlin::force(p, k, s.xi, dt);
   CHECK(cf.fn == Approx(fn).epsilon(1e-12));
   CHECK(-cf.ft.y == Approx(st * 10 * 1e-9).epsilon(1e-9));  // Ft = -St xi
-  for (; n < 100000 && std::fabs(cf.ft.y) < 0.999999 * 0.5 * fn; ++n) cf = HertzMindlin::force(p, k, s, dt);
+  for (; n < 100000 && std::fabs(cf.ft.y) < 0.999999 * 0.5 * fn; ++n) cf = HertzMindlin::force(p, k, s.xi, dt);
   // Sliding starts where St xi reaches mu Fn, and the force stays at the cap with xi reset.
   CHECK(n * 1e-9 == Approx(0.5 * fn / st).epsilon(2e-3));
-  for (int m = 0; m < 100; ++m) cf = HertzMindlin::force(p, k, s, dt);
+  for (int m = 0; m < 100; ++m) cf = HertzMindlin::force(p, k, s.xi, dt);
   CHECK(std::fabs(cf.ft.y) == Approx(0.5 * fn).epsilon(1e-12));
   CHECK(norm(s.xi) * st == Approx(0.5 * fn).epsilon(1e-12));
   // Reversal: unloading from the cap follows the elastic stiffness again.
   k.vt = {0, -1e-3, 0};
   const double before = cf.ft.y;
-  cf = HertzMindlin::force(p, k, s, dt);
+  cf = HertzMindlin::force(p, k, s.xi, dt);
   CHECK(cf.ft.y - before == Approx(st * 1e-9).epsilon(1e-9));
 }
 
