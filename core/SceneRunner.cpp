@@ -53,8 +53,9 @@ void GenericScene::summary(const System& s, std::map<std::string, double>& value
 }
 
 double estimated_particle_steps_per_s(int threads) {
-  // Measured with `granupress bench` on the 2-core development machine (see README, Performance).
-  return 1.5e7 * std::min(threads, 2) * 0.9;
+  // Measured with `granupress bench` on the 2-core development machine (see README, Performance):
+  // 8e6 particle-steps/s on one thread, 1.6 times that on two.
+  return threads <= 1 ? 8e6 : 8e6 * 1.6 * std::max(1.0, threads / 2.0);
 }
 
 BuiltScene build_scene(const SceneSpec& spec, std::unique_ptr<SceneController> controller) {
