@@ -29,6 +29,15 @@ class ContactForceKernel final : public ForceKernel {
   std::string name() const override { return Law::name(); }
 
   void compute(System& s) override {
+    // Bonded pairs exchange no contact force while the bond holds: checked only in scenes with bonds.
+    if (s.pairs.bond.empty()) pair_pass<false>(s);
+    else pair_pass<true>(s);
+    // Walls, one after another; a particle appears once per wall list, so no races.
+    for (std::size_t wi = 0; wi < s.walls.size(); ++wi) wall_forces(s, s.walls[wi], s.wall_contacts[wi]);
+  }
+
+  template <bool HasBonds>
+  void pair_pass(System& s) {
     Particles& p = s.p;
     PairList& pl = s.pairs;
     const int nb = pl.nblocks();
@@ -56,6 +65,8 @@ class ContactForceKernel final : public ForceKernel {
     const Params* __restrict prm = params_.data();
     const int nm = nm_;
 
+    const int* __restrict pair_bond = pl.bond.data();
+    const unsigned char* __restrict bond_broken = s.bonds.broken.data();
     // Phase A: each block's pairs; both particles updated directly unless the second is in a later block.
 #pragma omp parallel for schedule(static, 1) reduction(+ : contacts)
     for (int b = 0; b < nb; ++b) {
@@ -103,7 +114,9 @@ class ContactForceKernel final : public ForceKernel {
           const Vec3 d = x[j] - xi;
           const double dist2 = norm2(d);
           const double rsum = ri + r[j];
-          if (dist2 >= rsum * rsum) {
+          bool skip = dist2 >= rsum * rsum;
+          if constexpr (HasBonds) skip = skip || (pair_bond[k] >= 0 && !bond_broken[pair_bond[k]]);
+          if (skip) {
             if (st[k].xi.x != 0 || st[k].xi.y != 0 || st[k].xi.z != 0 || Rolling::kActive) st[k] = ContactState{};
             if (slot[k] >= 0) { cf[slot[k]] = Vec3{}; ct[slot[k]] = Vec3{}; }
             continue;
@@ -138,8 +151,6 @@ class ContactForceKernel final : public ForceKernel {
         }
     }
 
-    // Walls, one after another; a particle appears once per wall list, so no races.
-    for (std::size_t wi = 0; wi < s.walls.size(); ++wi) wall_forces(s, s.walls[wi], s.wall_contacts[wi]);
   }
 
   void wall_forces(System& s, Wall& wall, WallContactList& wl) {

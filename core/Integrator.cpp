@@ -171,6 +171,22 @@ void sort_particles(System& s) {
   }
   for (int i = 0; i < n; ++i) pl.offset[i + 1] += pl.offset[i];
 
+  // Bonds in the new numbering; a swapped bond flips its stored vectors (they belong to "i").
+  BondList& b = s.bonds;
+  for (std::size_t k = 0; k < b.size(); ++k) {
+    int a = inv[b.i[k]], c = inv[b.j[k]];
+    if (a > c) {
+      std::swap(a, c);
+      b.normal[k] = -b.normal[k];
+      b.tangential[k] = -b.tangential[k];
+      b.torsion[k] = -b.torsion[k];
+      b.bending[k] = -b.bending[k];
+    }
+    b.i[k] = a;
+    b.j[k] = c;
+  }
+  s.bonds_changed = true;
+
   for (WallContactList& wl : s.wall_contacts) {
     std::vector<std::pair<int, ContactState>> c(wl.particle.size());
     for (std::size_t q = 0; q < c.size(); ++q) c[q] = {inv[wl.particle[q]], wl.state[q]};
@@ -183,7 +199,7 @@ void sort_particles(System& s) {
 
 void rebuild_neighbors(System& s) {
   if (s.sort_particles) sort_particles(s);
-  s.search.build(s.p, s.pairs, omp_get_max_threads());
+  s.search.build(s.p, s.pairs, omp_get_max_threads(), &s.bonds);
   const double skin = s.search.skin;
   s.wall_contacts.resize(s.walls.size());
   for (std::size_t k = 0; k < s.walls.size(); ++k) {
@@ -208,12 +224,13 @@ void rebuild_neighbors(System& s) {
   s.wall_travel = 0;
 }
 
-void step(System& s, ForceKernel& kernel) {
+void step(System& s, ForceKernel& kernel, BondKernel* bonds) {
   const double maxd2 = kick_drift(s);
   move_walls(s);
   const double half = 0.5 * s.search.skin;
   if (std::sqrt(maxd2) + s.wall_travel > half) rebuild_neighbors(s);
   kernel.compute(s);
+  if (bonds) bonds->compute(s);
   kick(s);
   s.time += s.dt;
   s.step++;

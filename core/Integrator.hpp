@@ -1,6 +1,7 @@
 // Integrator: explicit velocity Verlet (kick-drift-kick) for translation and rotation of spheres,
 // second order in dt where forces are smooth. Forces are evaluated with the half-step velocities.
 #pragma once
+#include "core/BondKernel.hpp"
 #include "core/ForceKernel.hpp"
 #include "core/System.hpp"
 
@@ -20,8 +21,8 @@ void advance_wall_stages(System& s);
 // Rebuilds particle-particle and particle-wall candidate lists (history carried over).
 void rebuild_neighbors(System& s);
 
-// One full step: kick-drift, wall motion, rebuild if needed, forces, kick, stage updates.
-void step(System& s, ForceKernel& kernel);
+// One full step: kick-drift, wall motion, rebuild if needed, contact and bond forces, kick, stage updates.
+void step(System& s, ForceKernel& kernel, BondKernel* bonds = nullptr);
 
 // Diagnostics (not in the hot loop).
 double kinetic_energy(const System& s);

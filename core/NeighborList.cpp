@@ -60,7 +60,7 @@ void build_grid(const Particles& p, double h, CellGrid& g) {
 
 }  // namespace
 
-void NeighborSearch::build(const Particles& p, PairList& pairs, int nblocks) {
+void NeighborSearch::build(const Particles& p, PairList& pairs, int nblocks, const BondList* bonds) {
   const int n = int(p.size());
   ++rebuilds;
   x_at_build = p.x;
@@ -154,6 +154,18 @@ void NeighborSearch::build(const Particles& p, PairList& pairs, int nblocks) {
   for (long k = 0; k < np; ++k)
     if (block_of[pairs.second[k]] != block_of[pairs.first[k]]) pairs.cross_offset[block_of[pairs.second[k]] + 1]++;
   for (int b = 0; b < nb; ++b) pairs.cross_offset[b + 1] += pairs.cross_offset[b];
+  // Mark bonded pairs (bonds further apart than the cutoff are not pairs and need no mark).
+  pairs.bond.clear();
+  if (bonds && bonds->size() > 0) {
+    pairs.bond.assign(np, -1);
+    for (std::size_t k = 0; k < bonds->size(); ++k) {
+      const int i = bonds->i[k], j = bonds->j[k];
+      const int* lo = pairs.second.data() + pairs.offset[i];
+      const int* hi = pairs.second.data() + pairs.offset[i + 1];
+      const int* it = std::lower_bound(lo, hi, j);
+      if (it != hi && *it == j) pairs.bond[it - pairs.second.data()] = int(k);
+    }
+  }
   pairs.cross_slot.assign(np, -1);
   pairs.cross_pair.resize(pairs.cross_offset[nb]);
   std::vector<int> fill(pairs.cross_offset.begin(), pairs.cross_offset.end() - 1);

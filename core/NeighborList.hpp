@@ -10,6 +10,7 @@
 #pragma once
 #include <vector>
 
+#include "core/Bonds.hpp"
 #include "core/Particles.hpp"
 #include "models/ContactState.hpp"
 
@@ -25,6 +26,7 @@ struct PairList {
   std::vector<int> cross_pair;    // per slot: the pair
   std::vector<int> cross_offset;  // nblocks+1: slots whose second particle is in block b
   int nblocks() const { return int(block.size()) - 1; }
+  std::vector<int> bond;          // per pair: the bond joining it, or -1 (empty when there are no bonds)
   std::size_t size() const { return second.size(); }
 };
 
@@ -35,7 +37,7 @@ struct NeighborSearch {
 
   // Rebuilds the pair list for all pairs closer than ri + rj + skin, keeping the history of pairs that
   // survive. Uses a cell list of cell size 2 r_max + skin.
-  void build(const Particles& p, PairList& pairs, int nblocks);
+  void build(const Particles& p, PairList& pairs, int nblocks, const BondList* bonds = nullptr);
 };
 
 // Reference O(n^2) search (tests only): all pairs i<j with distance < ri + rj + skin, sorted.

@@ -3,9 +3,11 @@
 #pragma once
 #include <vector>
 
+#include "core/Bonds.hpp"
 #include "core/NeighborList.hpp"
 #include "core/Particles.hpp"
 #include "core/Wall.hpp"
+#include "models/BondMaterial.hpp"
 #include "models/Material.hpp"
 
 namespace gp {
@@ -15,6 +17,12 @@ struct System {
   std::vector<Material> materials;
   InteractionTable interactions;
   std::vector<Wall> walls;
+
+  // Solid bonds (empty in scenes without bonds: then no bond code runs).
+  BondList bonds;
+  std::vector<BondMaterial> bond_materials;
+  bool bonds_changed = true;  // particle order or bond list changed: the bond index must be rebuilt
+  long bonds_broken = 0;
 
   PairList pairs;
   std::vector<WallContactList> wall_contacts;  // one per wall

@@ -1,0 +1,135 @@
+#include "core/BondKernel.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "models/ElasticPlasticBond.hpp"
+
+namespace gp {
+
+void BondIndex::build(const BondList& b, std::size_t n) {
+  offset.assign(n + 1, 0);
+  for (std::size_t k = 0; k < b.size(); ++k) { offset[b.i[k] + 1]++; offset[b.j[k] + 1]++; }
+  for (std::size_t p = 0; p < n; ++p) offset[p + 1] += offset[p];
+  bond.resize(offset[n]);
+  std::vector<int> fill(offset.begin(), offset.end() - 1);
+  for (std::size_t k = 0; k < b.size(); ++k) { bond[fill[b.i[k]]++] = int(k); bond[fill[b.j[k]]++] = int(k); }
+}
+
+namespace {
+
+template <class Model>
+class BondKernelImpl final : public BondKernel {
+ public:
+  std::string name() const override { return Model::kName; }
+
+  void compute(System& s) override {
+    BondList& b = s.bonds;
+    Particles& p = s.p;
+    const int nb = int(b.size());
+    if (s.bonds_changed) {
+      index_.build(b, p.size());
+      s.bonds_changed = false;
+    }
+    force_.resize(nb);
+    ti_.resize(nb);
+    tj_.resize(nb);
+    const double dt = s.dt;
+    int broken_now = 0;
+#pragma omp parallel for schedule(static) reduction(+ : broken_now)
+    for (int k = 0; k < nb; ++k) {
+      if (b.broken[k]) { force_[k] = ti_[k] = tj_[k] = Vec3{}; continue; }
+      const int i = b.i[k], j = b.j[k];
+      const BondKinematics kin = bond_kinematics(p.x[i], p.x[j], p.v[i], p.v[j], p.w[i], p.w[j], b.length0[k]);
+      // Carry the stored vectors along with the bond: its turn since the last step, then the
+      // mean spin of the two particles about the bond axis.
+      if (norm2(b.normal[k]) > 0) {
+        const Vec3 a = b.normal[k];
+        const double spin = 0.5 * dot(p.w[i] + p.w[j], kin.n) * dt;
+        for (Vec3* v : {&b.tangential[k], &b.torsion[k], &b.bending[k]})
+          *v = rotate_about(rotate_from_to(*v, a, kin.n), kin.n, spin);
+        // Keep them exactly in (or along) the bond frame despite round-off.
+        b.tangential[k] -= kin.n * dot(b.tangential[k], kin.n);
+        b.bending[k] -= kin.n * dot(b.bending[k], kin.n);
+        b.torsion[k] = kin.n * dot(b.torsion[k], kin.n);
+      }
+      b.normal[k] = kin.n;
+      const BondGeometry g = BondGeometry::of(b.diameter[k], b.length0[k]);
+      const BondResult r = Model::update(s.bond_materials[b.material[k]], g, kin,
+                                         BondState{b.tangential[k], b.torsion[k], b.bending[k], b.plastic_strain[k]}, dt);
+      if (r.yielded) b.yielded[k] = 1;
+      if (r.broken) {
+        // A broken bond carries nothing from now on; the pair becomes an ordinary contact at once
+        // (the contact loop checks the flag every step).
+        b.broken[k] = 1;
+        ++broken_now;
+        force_[k] = ti_[k] = tj_[k] = Vec3{};
+        continue;
+      }
+      force_[k] = r.force_i;
+      ti_[k] = r.torque_i;
+      tj_[k] = r.torque_j;
+    }
+    s.bonds_broken += broken_now;
+    const int n = int(p.size());
+#pragma omp parallel for schedule(static)
+    for (int q = 0; q < n; ++q) {
+      Vec3 f{}, t{};
+      for (int m = index_.offset[q]; m < index_.offset[q + 1]; ++m) {
+        const int k = index_.bond[m];
+        if (b.i[k] == q) { f += force_[k]; t += ti_[k]; }
+        else { f -= force_[k]; t += tj_[k]; }
+      }
+      p.f[q] += f;
+      p.t[q] += t;
+    }
+  }
+
+  double bond_energy(const System& s) const override {
+    const BondList& b = s.bonds;
+    double e = 0;
+    for (std::size_t k = 0; k < b.size(); ++k) {
+      if (b.broken[k]) continue;
+      const BondMaterial& m = s.bond_materials[b.material[k]];
+      const BondGeometry g = BondGeometry::of(b.diameter[k], b.length0[k]);
+      const double L = norm(s.p.x[b.j[k]] - s.p.x[b.i[k]]);
+      const double eps = (L - g.L0) / g.L0 - b.plastic_strain[k];
+      const double G = m.shear();
+      e += 0.5 * m.young * g.A * g.L0 * eps * eps;                      // normal: 1/2 (E A/L0) (L0 eps)^2
+      e += 0.5 * G * g.A / g.L0 * norm2(b.tangential[k]);               // shear
+      e += 0.5 * norm2(b.torsion[k]) * g.L0 / (G * g.J);                // torsion: M^2 / (2 k)
+      e += 0.5 * norm2(b.bending[k]) * g.L0 / (m.young * g.I);          // bending
+    }
+    return e;
+  }
+
+ private:
+  BondIndex index_;
+  std::vector<Vec3> force_, ti_, tj_;
+};
+
+}  // namespace
+
+std::unique_ptr<BondKernel> make_bond_kernel(const std::string& model) {
+  if (model == "elastic") return std::make_unique<BondKernelImpl<ElasticBond>>();
+  if (model == "elastic_plastic") return std::make_unique<BondKernelImpl<ElasticPlasticBond>>();
+  return nullptr;
+}
+
+BondTimeSteps bond_time_steps(const System& s) {
+  BondTimeSteps t;
+  const BondList& b = s.bonds;
+  for (std::size_t k = 0; k < b.size(); ++k) {
+    const BondMaterial& m = s.bond_materials[b.material[k]];
+    const BondGeometry g = BondGeometry::of(b.diameter[k], b.length0[k]);
+    const int i = b.i[k], j = b.j[k];
+    const double mmin = std::min(s.p.m[i], s.p.m[j]);
+    const double ip = std::min(1.0 / s.p.inv_inertia[i], 1.0 / s.p.inv_inertia[j]);
+    const double kb = std::max(m.young, m.shear()) * g.A / g.L0;
+    t.axial = std::min(t.axial, 2 * std::sqrt(mmin / kb));
+    t.rotational = std::min(t.rotational, 2 * std::sqrt(ip / (m.young * g.I / g.L0)));
+  }
+  return t;
+}
+
+}  // namespace gp

@@ -1,0 +1,61 @@
+// BondKinematics: what a beam bond between particle centres i and j sees in one step
+// (shared/design/physics.md, "Solid bonds"), and the rotation of its stored vectors with the bond so
+// that a rigid rotation of the pair produces no force (objectivity).
+#pragma once
+#include <cmath>
+
+#include "core/Vec3.hpp"
+
+namespace gp {
+
+constexpr double kBondPi = 3.14159265358979323846;
+
+struct BondGeometry {
+  double d, A, I, J, L0;  // diameter, area pi d^2/4, I = pi d^4/64, J = 2 I, initial length
+  static BondGeometry of(double d, double L0) {
+    const double A = kBondPi * d * d / 4, I = kBondPi * d * d * d * d / 64;
+    return {d, A, I, 2 * I, L0};
+  }
+};
+
+struct BondKinematics {
+  Vec3 n;         // unit vector from i to j
+  Vec3 half_c;    // (x_j - x_i) / 2: lever from i to the bond centre
+  double strain;  // (L - L0) / L0
+  Vec3 vt;        // tangential velocity of i's material at the bond centre relative to j's
+  Vec3 wn, wt;    // relative rotation rate w_i - w_j: twisting (along n) and bending parts
+};
+
+inline BondKinematics bond_kinematics(const Vec3& xi, const Vec3& xj, const Vec3& vi, const Vec3& vj, const Vec3& wi,
+                                      const Vec3& wj, double L0) {
+  BondKinematics k;
+  const Vec3 c = xj - xi;
+  const double L = norm(c);
+  k.n = c / L;
+  k.half_c = c * 0.5;
+  k.strain = (L - L0) / L0;
+  // v_i + w_i x (c/2) - (v_j + w_j x (-c/2))
+  const Vec3 vrel = vi - vj + cross(wi + wj, k.half_c);
+  k.vt = vrel - k.n * dot(vrel, k.n);
+  const Vec3 wrel = wi - wj;
+  k.wn = k.n * dot(wrel, k.n);
+  k.wt = wrel - k.wn;
+  return k;
+}
+
+// Rotates v by the smallest rotation that takes unit vector a to unit vector b (Rodrigues).
+inline Vec3 rotate_from_to(const Vec3& v, const Vec3& a, const Vec3& b) {
+  const Vec3 axis = cross(a, b);
+  const double s = norm(axis), c = dot(a, b);
+  if (s < 1e-300) return c > 0 ? v : -v;  // no turn (or a half turn: cannot happen within one step)
+  const Vec3 k = axis / s;
+  return v * c + cross(k, v) * s + k * (dot(k, v) * (1 - c));
+}
+
+// Rotates v about unit axis n by angle t.
+inline Vec3 rotate_about(const Vec3& v, const Vec3& n, double t) {
+  const double c = std::cos(t), s = std::sin(t);
+  return v * c + cross(n, v) * s + n * (dot(n, v) * (1 - c));
+}
+
+}  // namespace gp

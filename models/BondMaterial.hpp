@@ -1,0 +1,25 @@
+// BondMaterial: the solid-bond parameters of one bond material (plain data, SI units).
+#pragma once
+#include <limits>
+#include <string>
+
+namespace gp {
+
+struct BondMaterial {
+  static constexpr double kNever = std::numeric_limits<double>::infinity();
+  std::string name;
+  double young = 0;    // E [Pa]
+  double poisson = 0;  // nu [-]
+  // Elastic bond: stress-based breakage (Potyondy & Cundall 2004).
+  double normal_strength = kNever;  // sigma_c [Pa]
+  double shear_strength = kNever;   // tau_c [Pa]
+  // Elastic-plastic bond (porcelain paper, MUSEN "elastic perfectly plastic").
+  double yield_strength = kNever;          // sigma_y in tension [Pa]
+  double compression_yield_ratio = 1.0;    // sigma_y in compression = ratio * sigma_y
+  double tangential_yield = kNever;        // tau_y [Pa]
+  double fracture_strain_tension = kNever;      // break when strain > this (the paper: 0.5)
+  double fracture_strain_compression = kNever;  // break when strain < -this (off unless set)
+  double shear() const { return young / (2.0 * (1.0 + poisson)); }
+};
+
+}  // namespace gp

@@ -1,0 +1,98 @@
+// Solid bond models: a beam between two particle centres with normal, tangential, bending and
+// torsion stiffness (shared/design/physics.md, "Solid bonds"; Potyondy & Cundall 2004).
+//   ElasticBond: linear elastic, breaks when sigma = Fn/A + |Mt| d/(2I) >= sigma_c or
+//                tau = |Ft|/A + |Mn| d/(2J) >= tau_c.
+//   ElasticPlasticBond: the porcelain paper's bond (MUSEN "elastic perfectly plastic"): return
+//                mapping in the normal direction (plastic strain per bond, unloading along E),
+//                compression yield = ratio * tension yield, tangential stress capped at tau_y,
+//                elastic bending and torsion, breaks by strain (tension: epsilon > eps_f, and
+//                optionally compression).
+// Neither has viscous damping.
+// Stored vectors are already rotated with the bond when these functions are called.
+#pragma once
+#include <cmath>
+
+#include "models/BondKinematics.hpp"
+#include "models/BondMaterial.hpp"
+
+namespace gp {
+
+struct BondState {
+  Vec3& tangential;  // tangential displacement of i relative to j [m]
+  Vec3& torsion;     // torsion moment on i [N m]
+  Vec3& bending;     // bending moment on i [N m]
+  double& plastic_strain;
+};
+
+struct BondResult {
+  Vec3 force_i;   // force on i (on j: the opposite) [N]
+  Vec3 torque_i;  // [N m]
+  Vec3 torque_j;  // [N m]
+  bool broken = false;
+  bool yielded = false;
+};
+
+namespace bond_detail {
+// Elastic tangential, torsion and bending updates shared by both models; returns the tangential force on i.
+inline Vec3 shear_and_moments(const BondMaterial& p, const BondGeometry& g, const BondKinematics& k, BondState& s, double dt) {
+  const double G = p.shear();
+  s.tangential += k.vt * dt;
+  s.torsion -= k.wn * (dt * G * g.J / g.L0);
+  s.bending -= k.wt * (dt * p.young * g.I / g.L0);
+  return s.tangential * (-G * g.A / g.L0);
+}
+inline void finish(BondResult& r, const BondKinematics& k, const Vec3& fn, const Vec3& ft, const BondState& s) {
+  r.force_i = fn + ft;
+  const Vec3 lever = cross(k.half_c, ft);  // moment of Ft about the bond centre, same on both particles
+  r.torque_i = s.torsion + s.bending + lever;
+  r.torque_j = -s.torsion - s.bending + lever;
+}
+}  // namespace bond_detail
+
+struct ElasticBond {
+  static constexpr const char* kName = "elastic";
+  static inline BondResult update(const BondMaterial& p, const BondGeometry& g, const BondKinematics& k, BondState s, double dt) {
+    BondResult r;
+    const double sigma_n = p.young * k.strain;  // tension > 0
+    const Vec3 fn = k.n * (sigma_n * g.A);      // tension pulls i towards j
+    const Vec3 ft = bond_detail::shear_and_moments(p, g, k, s, dt);
+    const double sigma = sigma_n + norm(s.bending) * g.d / (2 * g.I);
+    const double tau = norm(ft) / g.A + norm(s.torsion) * g.d / (2 * g.J);
+    r.broken = sigma >= p.normal_strength || tau >= p.shear_strength;
+    bond_detail::finish(r, k, fn, ft, s);
+    return r;
+  }
+};
+
+struct ElasticPlasticBond {
+  static constexpr const char* kName = "elastic_plastic";
+  static inline BondResult update(const BondMaterial& p, const BondGeometry& g, const BondKinematics& k, BondState s, double dt) {
+    BondResult r;
+    // Normal: elastic trial stress, then return to the yield surface (perfect plasticity).
+    const double sy_t = p.yield_strength, sy_c = p.compression_yield_ratio * p.yield_strength;
+    double sigma = p.young * (k.strain - s.plastic_strain);
+    if (sigma > sy_t) {
+      s.plastic_strain = k.strain - sy_t / p.young;
+      sigma = sy_t;
+      r.yielded = true;
+    } else if (sigma < -sy_c) {
+      s.plastic_strain = k.strain + sy_c / p.young;
+      sigma = -sy_c;
+      r.yielded = true;
+    }
+    const Vec3 fn = k.n * (sigma * g.A);
+    Vec3 ft = bond_detail::shear_and_moments(p, g, k, s, dt);
+    // Tangential: the stress |Ft|/A is capped at tau_y by shortening the stored displacement.
+    const double ft_abs = norm(ft), cap = p.tangential_yield * g.A;
+    if (ft_abs > cap) {
+      ft *= cap / ft_abs;
+      s.tangential *= cap / ft_abs;
+      r.yielded = true;
+    }
+    r.broken = k.strain > p.fracture_strain_tension || k.strain < -p.fracture_strain_compression;
+    bond_detail::finish(r, k, fn, ft, s);
+    return r;
+  }
+};
+
+}  // namespace gp
