@@ -3,12 +3,22 @@
 #pragma once
 #include <string>
 
+#include <vector>
+
+#include "core/Bonds.hpp"
 #include "core/Particles.hpp"
 
 namespace gp {
 
 // Appends the spheres of a CSV file; throws std::runtime_error naming the file and line on bad input.
-void read_particle_csv(const std::string& path, double density, int material, Particles& p);
+// Columns are found by header name: x_m (or x), y_m, z_m, radius_m (or radius), and optionally id
+// (then returned in ids, so that a bond file can name particles by id; MUSEN's exports work as they are).
+void read_particle_csv(const std::string& path, double density, int material, Particles& p,
+                       std::vector<long>* ids = nullptr);
+// Appends the bonds of a CSV file with columns left/right (or i/j: particle ids), diameter_m (or
+// diameter) and optionally initial_length_m (or initial_length; else the centre distance).
+void read_bond_csv(const std::string& path, const std::vector<long>& ids, const Particles& p, int material,
+                   BondList& bonds);
 void write_particle_csv(const std::string& path, const Particles& p);
 // LAMMPS/LIGGGHTS "atom_style granular" data file (id type diameter density x y z).
 void write_lammps_data(const std::string& path, const Particles& p, const std::vector<double>& density);

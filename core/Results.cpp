@@ -132,7 +132,7 @@ void Results::flush() {
   flushed_rows_ = n1;
 }
 
-void Results::snapshot(double time, const Particles& p, const std::string& label) {
+void Results::snapshot(double time, const Particles& p, const std::string& label, const BondList* bonds) {
   flush();
   const int k = int(snaps_.size());
   hid_t f = open_file(h5_path());
@@ -153,11 +153,24 @@ void Results::snapshot(double time, const Particles& p, const std::string& label
   write_dataset(g, "radius_m", sca.data(), n, 1);
   for (std::size_t q = 0; q < n; ++q) sca[q] = p.material[slot[q]];
   write_dataset(g, "material", sca.data(), n, 1);
+  std::size_t nb = 0;
+  if (bonds && bonds->size() > 0) {
+    std::vector<int> ends;
+    for (std::size_t q = 0; q < bonds->size(); ++q)
+      if (!bonds->broken[q]) { ends.push_back(p.id[bonds->i[q]]); ends.push_back(p.id[bonds->j[q]]); }
+    nb = ends.size() / 2;
+    hsize_t dims[2] = {nb, 2};
+    hid_t space = H5Screate_simple(2, dims, nullptr);
+    hid_t dset = H5Dcreate2(g, "bonds", H5T_NATIVE_INT, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    if (nb > 0) check(H5Dwrite(dset, H5T_NATIVE_INT, H5S_ALL, H5S_ALL, H5P_DEFAULT, ends.data()), "bond write");
+    H5Dclose(dset);
+    H5Sclose(space);
+  }
   attr_double(g, "time_s", time);
   if (!label.empty()) attr_string(g, "label", label);
   H5Gclose(g);
   H5Fclose(f);
-  snaps_.push_back({k, time, n});
+  snaps_.push_back({k, time, n, nb});
   write_xdmf();
 }
 
@@ -192,6 +205,13 @@ void Results::write_xdmf() const {
         << "  <Attribute Name=\"material\" AttributeType=\"Scalar\" Center=\"Node\"><DataItem Dimensions=\"" << s.n
         << "\" Format=\"HDF\" NumberType=\"Float\" Precision=\"8\">" << g << "/material</DataItem></Attribute>\n"
         << " </Grid>\n";
+      if (s.nbonds > 0)  // intact bonds as line segments between particle centres
+        x << " <Grid Name=\"bonds" << s.index << "\" GridType=\"Uniform\">\n  <Time Value=\"" << s.time << "\"/>\n"
+          << "  <Topology TopologyType=\"Polyline\" NodesPerElement=\"2\" NumberOfElements=\"" << s.nbonds
+          << "\"><DataItem Dimensions=\"" << s.nbonds << " 2\" Format=\"HDF\" NumberType=\"Int\">" << g
+          << "/bonds</DataItem></Topology>\n"
+          << "  <Geometry GeometryType=\"XYZ\"><DataItem Dimensions=\"" << s.n << " 3\" Format=\"HDF\" NumberType=\"Float\" Precision=\"8\">"
+          << g << "/position_m</DataItem></Geometry>\n </Grid>\n";
     }
     x << "</Grid>\n</Domain>\n</Xdmf>\n";
   }

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "core/Bonds.hpp"
 #include "core/Particles.hpp"
 
 namespace gp {
@@ -18,7 +19,8 @@ class Results {
 
   void add_row(const std::vector<double>& row);  // one value per column, kept until flush()
   // Writes a snapshot group /snapshots/<k> (and flushes the series).
-  void snapshot(double time, const Particles& p, const std::string& label = "");
+  // With bonds, the intact ones are written too (particle ids, N x 2) and shown as lines in XDMF.
+  void snapshot(double time, const Particles& p, const std::string& label = "", const BondList* bonds = nullptr);
   void flush();
   // Writes scalar values into /summary (attributes) and flushes.
   void summary(const std::map<std::string, double>& values, const std::map<std::string, std::string>& text = {});
@@ -34,7 +36,7 @@ class Results {
   std::vector<std::string> columns_;
   std::vector<std::vector<double>> all_rows_;
   std::size_t flushed_rows_ = 0;
-  struct SnapInfo { int index; double time; std::size_t n; };
+  struct SnapInfo { int index; double time; std::size_t n; std::size_t nbonds; };
   std::vector<SnapInfo> snaps_;
 };
 

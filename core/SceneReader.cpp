@@ -12,6 +12,14 @@ namespace {
 
 constexpr double kInf = JsonObject::kInf;
 
+// Paths in a scene file are relative to the scene file's folder.
+std::string relative_to(const std::string& scene_file, const std::string& path) {
+  if (path.empty() || path[0] == '/') return path;
+  const auto slash = scene_file.find_last_of('/');
+  return slash == std::string::npos ? path : scene_file.substr(0, slash + 1) + path;
+}
+
+
 int material_index(const std::vector<Material>& mats, const std::string& name, JsonObject& o, const std::string& key) {
   for (std::size_t i = 0; i < mats.size(); ++i)
     if (mats[i].name == name) return int(i);
@@ -93,7 +101,7 @@ void read_particles(JsonObject& root, SceneSpec& s) {
   auto po = root.object("particles", true);
   if (!po) return;
   if (po->has("file")) {
-    s.particle_file = po->string("file");
+    s.particle_file = relative_to(s.file, po->string("file"));
     s.particle_file_material = material_index(s.materials, po->string("material"), *po, "material");
     po->finish();
     return;
@@ -216,6 +224,51 @@ void read_walls(JsonObject& root, SceneSpec& s) {
   for (Wall& w : s.walls) { w.initial_point = w.point; w.motion.stage_start = w.point; }
 }
 
+void read_bonds(JsonObject& root, SceneSpec& s) {
+  for (JsonObject& o : root.objects("bond_materials", false)) {
+    BondMaterial m;
+    m.name = o.string("name");
+    m.young = o.number("young_Pa", 0, 1e13, std::nullopt, true, "Pa");
+    m.poisson = o.number("poisson", -0.99, 0.4999);
+    const double never = BondMaterial::kNever;
+    m.normal_strength = o.number("normal_strength_Pa", 0, kInf, never, true, "Pa");
+    m.shear_strength = o.number("shear_strength_Pa", 0, kInf, never, true, "Pa");
+    m.yield_strength = o.number("yield_strength_Pa", 0, kInf, never, true, "Pa");
+    m.compression_yield_ratio = o.number("compression_yield_ratio", 0, 1e6, 1.0, true);
+    m.tangential_yield = o.number("tangential_yield_Pa", 0, kInf, never, true, "Pa");
+    m.fracture_strain_tension = o.number("fracture_strain_tension", 0, kInf, never, true);
+    m.fracture_strain_compression = o.number("fracture_strain_compression", 0, kInf, never, true);
+    o.finish();
+    s.bond_materials.push_back(m);
+  }
+  auto b = root.object("bonds");
+  if (!b) return;
+  s.bond_model = b->string("model", {"elastic", "elastic_plastic"});
+  s.bond_file = relative_to(s.file, b->string("file"));
+  const std::string mat = b->string("material");
+  bool found = false;
+  for (std::size_t k = 0; k < s.bond_materials.size(); ++k)
+    if (s.bond_materials[k].name == mat) { s.bond_file_material = int(k); found = true; }
+  if (!found && !mat.empty()) b->diag().error(b->path() + "/material", "found \"" + mat + "\", which is not in /bond_materials");
+  if (s.particle_file.empty()) b->diag().error(b->path(), "bonds from a file need particles from a file (/particles/file)");
+  b->finish();
+}
+
+CrushSpec read_crush(JsonObject& o, const SceneSpec& s) {
+  CrushSpec c;
+  std::vector<std::string> names;
+  for (const auto& w : s.walls) names.push_back(w.name);
+  c.bottom = o.string("bottom_wall", names);
+  c.top = o.string("top_wall", names);
+  c.plate_speed = o.number("plate_speed_m_s", 0, 1e3, std::nullopt, true, "m/s");
+  c.max_displacement = o.number("max_displacement_m", 0, 10, std::nullopt, true, "m");
+  o.finish();
+  for (const auto& w : s.walls)
+    if ((w.name == c.top || w.name == c.bottom) && w.type != Wall::Type::Plane && w.type != Wall::Type::Disc)
+      o.diag().error(o.path(), "the plates must be \"plane\" or \"disc\" walls");
+  return c;
+}
+
 DiePressingSpec read_die_pressing(JsonObject& o, const SceneSpec& s) {
   DiePressingSpec d;
   std::vector<std::string> names;
@@ -266,7 +319,7 @@ SceneSpec read_scene_text(const std::string& text, const std::string& name) {
   s.text = text;
   JsonObject root(&j, "", &d);
   d.throw_if_any();
-  s.type = root.string("scene", {"die_pressing", "generic"});
+  s.type = root.string("scene", {"die_pressing", "crush", "generic"});
   s.description = root.string("description", {}, "");
   read_materials(root, s);
   if (auto cl = root.object("contact_law")) {
@@ -279,6 +332,7 @@ SceneSpec read_scene_text(const std::string& text, const std::string& name) {
   s.gravity = root.vec3("gravity_m_s2", Vec3{0, 0, -9.81});
   read_particles(root, s);
   read_walls(root, s);
+  read_bonds(root, s);
   // Every material pair that can meet needs an interaction.
   const int nm = int(s.materials.size());
   if (d.errors.empty()) {
@@ -326,6 +380,9 @@ SceneSpec read_scene_text(const std::string& text, const std::string& name) {
       s.stop_time = st->number("time_s", 0, kInf, std::nullopt, true, "s");
       st->finish();
     }
+  }
+  if (s.type == "crush") {
+    if (auto c = root.object("crush", true)) s.crush = read_crush(*c, s);
   }
   if (s.type == "die_pressing") {
     if (auto dp = root.object("die_pressing", true)) s.die_pressing = read_die_pressing(*dp, s);

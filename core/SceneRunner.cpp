@@ -70,12 +70,24 @@ BuiltScene build_scene(const SceneSpec& spec, std::unique_ptr<SceneController> c
   d.file = spec.file;
   try {
     for (const auto& ins : spec.insertions) insert_random(ins, s.p);
+    std::vector<long> ids;
     if (!spec.particle_file.empty())
-      read_particle_csv(spec.particle_file, spec.materials[spec.particle_file_material].density, spec.particle_file_material, s.p);
+      read_particle_csv(spec.particle_file, spec.materials[spec.particle_file_material].density, spec.particle_file_material,
+                        s.p, &ids);
+    if (!spec.bond_file.empty()) {
+      try {
+        read_bond_csv(spec.bond_file, ids, s.p, spec.bond_file_material, s.bonds);
+      } catch (const std::runtime_error& e) {
+        d.error("/bonds", e.what());
+        d.throw_if_any();
+      }
+    }
   } catch (const std::runtime_error& e) {
     d.error("/particles", e.what());
     d.throw_if_any();
   }
+  s.bond_materials = spec.bond_materials;
+  if (s.bonds.size() > 0) b.bond_kernel = make_bond_kernel(spec.bond_model);
   ContactLawVariant law;
   make_contact_law(spec.contact_model, spec.rolling_model, law);
   b.kernel = make_force_kernel(law, s, spec.clip_attractive);
@@ -111,11 +123,17 @@ void describe(const SceneSpec& spec, const BuiltScene& b, std::ostream& out, dou
   out << "walls        " << s.walls.size() << ":";
   for (const auto& w : s.walls) out << " " << w.name;
   out << "\n";
+  if (s.bonds.size() > 0)
+    out << "bonds        " << s.bonds.size() << " (" << b.bond_kernel->name() << ", " << std::setprecision(3)
+        << 2.0 * s.bonds.size() / s.p.size() << " per particle)\n";
   out << "contact law  " << b.kernel->name() << (spec.clip_attractive ? " (attractive normal force clipped)" : "") << "\n";
   out << std::setprecision(4);
   out << "time step    Rayleigh " << b.ts.rayleigh << " s; contact time " << b.ts.contact_time << " s at expected impact speed "
       << b.ts.impact_speed << " m/s\n";
-  out << "             stable limit min(Rayleigh, contact time/10) = " << b.ts.critical << " s; chosen " << b.ts.chosen
+  if (s.bonds.size() > 0)
+    out << "             bonds: axial 2 sqrt(m/Kb) " << b.ts.bond_axial << " s, rotational 2 sqrt(I/k_rot) " << b.ts.bond_rotational
+        << " s\n";
+  out << "             stable limit min(Rayleigh, contact time/10" << (s.bonds.size() > 0 ? ", bond steps" : "") << ") = " << b.ts.critical << " s; chosen " << b.ts.chosen
       << " s (" << b.ts.fraction << " of the limit)\n";
   const double T = b.controller->expected_duration();
   const double steps = T / b.ts.chosen;
@@ -146,10 +164,13 @@ RunOutcome run_scene(const SceneSpec& spec, BuiltScene& b, const RunOptions& opt
   c.row(s, row);
   res.add_row(row);
   next_series += series_dt;
-  res.snapshot(s.time, s.p, "initial");
+  res.snapshot(s.time, s.p, "initial", &s.bonds);
 
   // Energy bookkeeping for the monitor: kinetic energy can never exceed what went in.
-  const double e_kin0 = kinetic_energy(s), e_el0 = k.contact_energy(s), pe0 = gravity_potential(s);
+  BondKernel* bk = b.bond_kernel.get();
+  if (bk) bk->compute(s);
+  const double e_kin0 = kinetic_energy(s), e_el0 = k.contact_energy(s) + (bk ? bk->bond_energy(s) : 0.0),
+               pe0 = gravity_potential(s);
   double wall_work_in = 0;
   GoodState good{s.p, s.time, s.step};
 
@@ -162,7 +183,7 @@ RunOutcome run_scene(const SceneSpec& spec, BuiltScene& b, const RunOptions& opt
     outcome.exit_code = 3;
     outcome.diagnosis = why;
     res.flush();
-    res.snapshot(good.time, good.p, "last_good_state");
+    res.snapshot(good.time, good.p, "last_good_state", &s.bonds);
     std::map<std::string, double> v{{"unstable", 1}, {"last_good_time_s", good.time}, {"last_good_step", double(good.step)}};
     res.summary(v, {{"diagnosis", why}});
     log << "\nerror: run stopped, unstable: " << why << "\n"
@@ -172,7 +193,7 @@ RunOutcome run_scene(const SceneSpec& spec, BuiltScene& b, const RunOptions& opt
 
   bool done = false;
   while (!done) {
-    step(s, k);
+    step(s, k, bk);
     for (const Wall& w : s.walls) wall_work_in += std::max(w.power, 0.0) * s.dt;
     done = c.after_step(s);
 
@@ -189,6 +210,7 @@ RunOutcome run_scene(const SceneSpec& spec, BuiltScene& b, const RunOptions& opt
       int wi = -1, wj = -1;
       for (std::size_t q = 0; q < s.pairs.size(); ++q) {
         const int i = s.pairs.first[q], j = s.pairs.second[q];
+        if (!s.pairs.bond.empty() && s.pairs.bond[q] >= 0 && !s.bonds.broken[s.pairs.bond[q]]) continue;  // bonded: no contact
         const double delta = s.p.r[i] + s.p.r[j] - norm(s.p.x[j] - s.p.x[i]);
         const double f = delta / std::min(s.p.r[i], s.p.r[j]);
         if (f > worst) { worst = f; wi = s.p.id[i]; wj = s.p.id[j]; }
@@ -238,7 +260,7 @@ RunOutcome run_scene(const SceneSpec& spec, BuiltScene& b, const RunOptions& opt
       while (next_series <= s.time) next_series += series_dt;
     }
     if (s.time >= next_snap && !done) {
-      res.snapshot(s.time, s.p);
+      res.snapshot(s.time, s.p, "", &s.bonds);
       next_snap += snap_dt;
     }
     const double now = elapsed();
@@ -255,7 +277,7 @@ RunOutcome run_scene(const SceneSpec& spec, BuiltScene& b, const RunOptions& opt
       res.flush();
     }
   }
-  res.snapshot(s.time, s.p, "final");
+  res.snapshot(s.time, s.p, "final", &s.bonds);
   outcome.wall_seconds = elapsed();
   std::map<std::string, double> values{{"wall_time_s", outcome.wall_seconds}, {"steps", double(s.step)},
                                        {"time_step_s", s.dt}, {"neighbor_rebuilds", double(s.search.rebuilds)}};

@@ -5,6 +5,7 @@
 #include <ostream>
 #include <string>
 
+#include "core/BondKernel.hpp"
 #include "core/ForceKernel.hpp"
 #include "core/SceneController.hpp"
 #include "core/SceneSpec.hpp"
@@ -15,6 +16,7 @@ namespace gp {
 struct BuiltScene {
   System sys;
   std::unique_ptr<ForceKernel> kernel;
+  std::unique_ptr<BondKernel> bond_kernel;  // null in scenes without bonds
   std::unique_ptr<SceneController> controller;
   TimeStepReport ts;
   std::vector<std::string> warnings;

@@ -6,6 +6,7 @@
 
 #include "core/Wall.hpp"
 #include "generators/RandomInsertion.hpp"
+#include "models/BondMaterial.hpp"
 #include "models/Material.hpp"
 
 namespace gp {
@@ -21,6 +22,12 @@ struct DiePressingSpec {
   double hold_time = 0;           // [s]
   bool withdraw = true;
   double withdraw_speed = 0;      // [m/s], default = punch_speed
+};
+
+struct CrushSpec {
+  std::string bottom, top;     // plate wall names
+  double plate_speed = 0.1;    // top plate speed [m/s]
+  double max_displacement = 0; // stop when the top plate has moved this far [m]
 };
 
 struct SceneSpec {
@@ -41,6 +48,12 @@ struct SceneSpec {
 
   std::vector<Wall> walls;
 
+  // Solid bonds, from a file (paths are relative to the scene file).
+  std::vector<BondMaterial> bond_materials;
+  std::string bond_model;  // "elastic" or "elastic_plastic"; empty: no bonds
+  std::string bond_file;
+  int bond_file_material = 0;
+
   // Time step: absolute, or a fraction of the critical step.
   double dt = 0;
   double dt_fraction = 0.2;
@@ -60,6 +73,7 @@ struct SceneSpec {
   double progress_interval = 2.0;  // wall-clock seconds between progress lines
 
   std::optional<DiePressingSpec> die_pressing;
+  std::optional<CrushSpec> crush;
 };
 
 // Reads and validates a scene file. Throws SceneError listing every problem.

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "core/BondKernel.hpp"
+
 namespace gp {
 
 double rayleigh_time_step(const System& s) {
@@ -22,8 +24,11 @@ TimeStepReport time_step_report(const System& s, const ForceKernel& k, double im
   r.rayleigh = rayleigh_time_step(s);
   r.impact_speed = std::max(impact_speed, 1e-6);
   r.contact_time = k.min_contact_time(s, r.impact_speed);
-  // At least 10 steps per contact time, and no more than the Rayleigh time.
-  r.critical = std::min(r.rayleigh, r.contact_time / 10.0);
+  // At least 10 steps per contact time, no more than the Rayleigh time, nor the bonds' own limits.
+  const BondTimeSteps b = bond_time_steps(s);
+  r.bond_axial = b.axial;
+  r.bond_rotational = b.rotational;
+  r.critical = std::min({r.rayleigh, r.contact_time / 10.0, b.axial, b.rotational});
   r.chosen = chosen;
   r.fraction = chosen / r.critical;
   return r;

@@ -15,7 +15,9 @@ struct TimeStepReport {
   double rayleigh = 0;        // [s]
   double contact_time = 0;    // Hertz (or linear) contact time at the expected impact speed [s]
   double impact_speed = 0;    // [m/s]
-  double critical = 0;        // min(rayleigh, contact_time / 10): the stable limit used [s]
+  double bond_axial = 1e300;       // 2 sqrt(m_min / Kb) over bonds [s] (1e300: no bonds)
+  double bond_rotational = 1e300;  // 2 sqrt(I_p / k_rot) over bonds [s]
+  double critical = 0;        // min(rayleigh, contact_time / 10, bond steps): the stable limit used [s]
   double chosen = 0;          // [s]
   double fraction = 0;        // chosen / critical
 };

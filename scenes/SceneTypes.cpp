@@ -1,10 +1,12 @@
 #include "scenes/SceneTypes.hpp"
 
 #include "scenes/DiePressingScene.hpp"
+#include "scenes/GranuleCrushScene.hpp"
 
 namespace gp {
 std::unique_ptr<SceneController> make_scene_controller(const SceneSpec& spec) {
   if (spec.type == "die_pressing") return std::make_unique<DiePressingScene>(*spec.die_pressing);
+  if (spec.type == "crush") return std::make_unique<GranuleCrushScene>(*spec.crush);
   return std::make_unique<GenericScene>(spec.stop_time);
 }
 }  // namespace gp

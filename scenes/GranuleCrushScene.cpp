@@ -1,0 +1,72 @@
+#include "scenes/GranuleCrushScene.hpp"
+
+#include <algorithm>
+#include <iomanip>
+
+#include "core/Integrator.hpp"
+#include "core/JsonReader.hpp"
+
+namespace gp {
+
+namespace {
+int wall_index(const System& s, const std::string& name) {
+  for (std::size_t i = 0; i < s.walls.size(); ++i)
+    if (s.walls[i].name == name) return int(i);
+  throw SceneError("crush: no wall named \"" + name + "\"\n");
+}
+long count(const std::vector<unsigned char>& v) { return long(std::count(v.begin(), v.end(), 1)); }
+}  // namespace
+
+std::vector<std::string> GranuleCrushScene::columns() const {
+  return {"time_s", "displacement_m", "top_force_N", "bottom_force_N", "bonds_intact", "bonds_broken", "bonds_yielded",
+          "kinetic_energy_J", "contacts"};
+}
+
+void GranuleCrushScene::start(System& s) {
+  top_ = wall_index(s, c_.top);
+  bottom_ = wall_index(s, c_.bottom);
+  Wall& top = s.walls[top_];
+  if (!top.motion.stages.empty()) throw SceneError("crush: the top plate's motion is set by the scene: remove its \"motion\"\n");
+  // The top plate moves along its own normal (towards the particles).
+  MotionStage press;
+  press.kind = MotionStage::Kind::Move;
+  press.velocity = top.normal * c_.plate_speed;
+  press.until = MotionStage::Until::Travel;
+  press.value = c_.max_displacement;
+  press.label = "crush";
+  top.motion.stages = {press};
+  top.motion.stage_start = top.point;
+  z0_ = dot(top.point, top.normal);
+}
+
+double GranuleCrushScene::displacement(const System& s) const {
+  return dot(s.walls[top_].point, s.walls[top_].normal) - z0_;
+}
+
+void GranuleCrushScene::row(const System& s, std::vector<double>& out) const {
+  const long broken = count(s.bonds.broken);
+  out = {s.time, displacement(s), s.walls[top_].normal_force, s.walls[bottom_].normal_force,
+         double(long(s.bonds.size()) - broken), double(broken), double(count(s.bonds.yielded)), kinetic_energy(s),
+         double(s.contacts_pp)};
+}
+
+bool GranuleCrushScene::after_step(System& s) {
+  const double f = s.walls[top_].normal_force;
+  if (f > peak_force_) { peak_force_ = f; disp_at_peak_ = displacement(s); }
+  return s.walls[top_].motion.done();
+}
+
+double GranuleCrushScene::progress(const System& s) const { return displacement(s) / c_.max_displacement; }
+
+void GranuleCrushScene::summary(const System& s, std::map<std::string, double>& v, std::ostream& out) const {
+  const long broken = count(s.bonds.broken);
+  v["peak_force_N"] = peak_force_;
+  v["displacement_at_peak_m"] = disp_at_peak_;
+  v["bonds_broken"] = double(broken);
+  v["bonds_total"] = double(s.bonds.size());
+  out << std::setprecision(4) << "  peak plate force " << peak_force_ << " N at displacement " << disp_at_peak_ * 1e3
+      << " mm; " << broken << " of " << s.bonds.size() << " bonds broken (" << 100.0 * broken / std::max<std::size_t>(s.bonds.size(), 1)
+      << " %), " << count(s.bonds.yielded) << " yielded\n";
+}
+
+}  // namespace gp
