@@ -100,6 +100,42 @@ SizeDistribution read_size(JsonObject& o) {
 void read_particles(JsonObject& root, SceneSpec& s) {
   auto po = root.object("particles", true);
   if (!po) return;
+  if (po->has("granule") || po->has("template")) {
+    GranuleSource g;
+    g.center = po->vec3("center_m", Vec3{});
+    if (po->has("template")) g.template_file = relative_to(s.file, po->string("template"));
+    if (auto go = po->object("granule")) {
+      GranuleSpec spec;
+      spec.diameter = go->number("diameter_m", 0, 1, std::nullopt, true, "m");
+      spec.porosity = go->number("porosity", 0.2, 0.95, 0.4);
+      spec.target_count = go->integer("target_count", 0, 5000000, 0);
+      spec.d_min = go->number("d_min_m", 0, spec.diameter, 0.0, false, "m");
+      spec.d_max = go->number("d_max_m", 0, spec.diameter, 0.0, false, "m");
+      if (spec.target_count == 0 && spec.d_min == 0)
+        go->diag().error(go->path(), "give \"target_count\" or \"d_min_m\" (the coarse-graining: the real sizes would put millions of particles in a granule)");
+      spec.seed = std::uint64_t(go->integer("seed", 0, 1L << 62, 1));
+      spec.quantile_basis = go->string("size_basis", {"volume", "number"}, "volume") == "number" ? SizeBasis::Number : SizeBasis::Volume;
+      spec.overlap_tolerance = go->number("overlap_tolerance", 0, 0.5, 0.01, true);
+      for (JsonObject& c : go->objects("components", true, 1)) {
+        GranuleComponent gc;
+        gc.material = material_index(s.materials, c.string("material"), c, "material");
+        if (!s.materials.empty()) gc.density = s.materials[gc.material].density;
+        gc.mass_fraction = c.number("mass_fraction", 0, 1e6, std::nullopt, true);
+        gc.d10 = c.number("d10_m", 0, 1, std::nullopt, true, "m");
+        gc.d50 = c.number("d50_m", gc.d10, 1, std::nullopt, true, "m");
+        gc.d90 = c.number("d90_m", gc.d50, 1, std::nullopt, true, "m");
+        c.finish();
+        spec.components.push_back(gc);
+      }
+      go->finish();
+      g.generate = spec;
+    }
+    if (g.generate.has_value() == !g.template_file.empty())
+      po->diag().error(po->path(), "give exactly one of \"granule\" (generate one) and \"template\" (a granule.h5)");
+    po->finish();
+    s.granule = g;
+    return;
+  }
   if (po->has("file")) {
     s.particle_file = relative_to(s.file, po->string("file"));
     s.particle_file_material = material_index(s.materials, po->string("material"), *po, "material");
@@ -244,13 +280,29 @@ void read_bonds(JsonObject& root, SceneSpec& s) {
   auto b = root.object("bonds");
   if (!b) return;
   s.bond_model = b->string("model", {"elastic", "elastic_plastic"});
-  s.bond_file = relative_to(s.file, b->string("file"));
+  if (b->has("generate")) {
+    if (auto go = b->object("generate")) {
+      BondSpec bs;
+      bs.gap_unit = BondSpec::GapUnit::FractionOfSmallerDiameter;
+      bs.max_gap = go->number("max_gap_fraction", -1, 10, 0.8);
+      bs.min_gap = go->number("min_gap_fraction", -1e300, bs.max_gap, -1e300);
+      bs.diameter_fraction = go->number("diameter_fraction", 0, 1, 1.0, true);
+      bs.require_connected = go->boolean("require_connected", false);
+      go->finish();
+      s.bond_generate = bs;
+    }
+    if (!s.granule || !s.granule->generate)
+      b->diag().error(b->path() + "/generate", "bonds are generated only for a generated granule (/particles/granule)");
+  } else if (!(s.granule && !s.granule->template_file.empty())) {
+    s.bond_file = relative_to(s.file, b->string("file"));
+  }
   const std::string mat = b->string("material");
   bool found = false;
   for (std::size_t k = 0; k < s.bond_materials.size(); ++k)
     if (s.bond_materials[k].name == mat) { s.bond_file_material = int(k); found = true; }
   if (!found && !mat.empty()) b->diag().error(b->path() + "/material", "found \"" + mat + "\", which is not in /bond_materials");
-  if (s.particle_file.empty()) b->diag().error(b->path(), "bonds from a file need particles from a file (/particles/file)");
+  if (!s.bond_file.empty() && s.particle_file.empty())
+    b->diag().error(b->path(), "bonds from a file need particles from a file (/particles/file)");
   b->finish();
 }
 
@@ -338,6 +390,8 @@ SceneSpec read_scene_text(const std::string& text, const std::string& name) {
   if (d.errors.empty()) {
     std::vector<int> used_p;
     for (const auto& ins : s.insertions) used_p.push_back(ins.material);
+    if (s.granule && s.granule->generate)
+      for (const auto& c : s.granule->generate->components) used_p.push_back(c.material);
     if (!s.particle_file.empty()) used_p.push_back(s.particle_file_material);
     for (int a : used_p) {
       for (int b : used_p)

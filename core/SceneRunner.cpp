@@ -13,10 +13,36 @@
 #include "core/JsonReader.hpp"
 #include "core/ParticleFile.hpp"
 #include "core/Results.hpp"
+#include "generators/GranuleTemplate.hpp"
 
 namespace gp {
 
 namespace {
+
+std::string packing_report(const GranuleReport& r, const std::vector<Material>& mats) {
+  std::ostringstream o;
+  o << std::setprecision(4);
+  o << "granule      " << r.count << " primary particles (size cut " << r.d_min * 1e6 << "-" << r.d_max * 1e6
+    << " um), porosity " << r.porosity << " (core " << r.core_porosity << "), largest overlap " << r.max_overlap
+    << " of a radius, " << r.iterations << " sweeps, " << r.seconds << " s\n";
+  for (const auto& c : r.components)
+    o << "             " << mats[c.material].name << ": " << c.count << " particles, mass fraction " << c.mass_fraction_generated
+      << " (asked " << c.mass_fraction << "), d10/d50/d90 " << c.d10 * 1e6 << "/" << c.d50 * 1e6 << "/" << c.d90 * 1e6
+      << " um (log-normal fit sigma " << c.fit.sigma << ")\n";
+  for (const auto& w : r.warnings) o << "             note: " << w << "\n";
+  return o.str();
+}
+
+std::string bond_report(const BondReport& r) {
+  std::ostringstream o;
+  o << std::setprecision(4);
+  o << "bond network " << r.bonds << " bonds, " << r.bonds_per_particle_mean << " per particle (" << r.bonds_per_particle_min
+    << "-" << r.bonds_per_particle_max << "), L0/(ri+rj) median " << r.length0_ratio.q50 << " (" << r.length0_ratio.min
+    << "-" << r.length0_ratio.max << "), " << (r.connected ? "one connected piece" : "NOT connected: ") ;
+  if (!r.connected) o << r.components << " pieces, the largest " << r.largest_component << " particles, " << r.isolated << " without a bond";
+  o << "\n";
+  return o.str();
+}
 
 std::string hms(double s) {
   if (!std::isfinite(s) || s < 0) return "--:--:--";
@@ -71,6 +97,36 @@ BuiltScene build_scene(const SceneSpec& spec, std::unique_ptr<SceneController> c
   try {
     for (const auto& ins : spec.insertions) insert_random(ins, s.p);
     std::vector<long> ids;
+    if (spec.granule) {
+      const GranuleSource& g = *spec.granule;
+      const std::size_t first = s.p.size();
+      if (g.generate) {
+        const GranuleReport rep = pack_granule(*g.generate, s.p);
+        b.info.push_back(packing_report(rep, spec.materials));
+        if (spec.bond_generate) {
+          BondSpec bs = *spec.bond_generate;
+          bs.first = first;
+          bs.material = spec.bond_file_material;
+          b.info.push_back(bond_report(generate_bonds(s.p, bs, s.bonds)));
+        }
+      } else {
+        const GranuleTemplate t = load_granule_template(g.template_file);
+        for (std::size_t k = 0; k < t.r.size(); ++k) {
+          const std::string& name = t.material_names.at(t.material[k]);
+          int mi = -1;
+          for (std::size_t q = 0; q < spec.materials.size(); ++q)
+            if (spec.materials[q].name == name) mi = int(q);
+          if (mi < 0) throw std::runtime_error(g.template_file + ": the template's material \"" + name + "\" is not in /materials");
+          s.p.add(t.x[k], t.r[k], spec.materials[mi].density, mi);
+        }
+        for (std::size_t k = 0; k < t.bonds.size(); ++k)
+          s.bonds.add(int(first) + t.bonds.i[k], int(first) + t.bonds.j[k], t.bonds.diameter[k], t.bonds.length0[k],
+                      spec.bond_file_material);
+        b.info.push_back("granule      " + std::to_string(t.r.size()) + " particles and " + std::to_string(t.bonds.size()) +
+                         " bonds from " + g.template_file + "\n");
+      }
+      for (std::size_t k = first; k < s.p.size(); ++k) s.p.x[k] += g.center;
+    }
     if (!spec.particle_file.empty())
       read_particle_csv(spec.particle_file, spec.materials[spec.particle_file_material].density, spec.particle_file_material,
                         s.p, &ids);
@@ -82,7 +138,7 @@ BuiltScene build_scene(const SceneSpec& spec, std::unique_ptr<SceneController> c
         d.throw_if_any();
       }
     }
-  } catch (const std::runtime_error& e) {
+  } catch (const std::exception& e) {
     d.error("/particles", e.what());
     d.throw_if_any();
   }
@@ -120,6 +176,7 @@ void describe(const SceneSpec& spec, const BuiltScene& b, std::ostream& out, dou
   out << "scene        " << spec.file << " (" << spec.type << ")\n";
   if (!spec.description.empty()) out << "             " << spec.description << "\n";
   out << "particles    " << s.p.size() << "\n";
+  for (const auto& line : b.info) out << line;
   out << "walls        " << s.walls.size() << ":";
   for (const auto& w : s.walls) out << " " << w.name;
   out << "\n";

@@ -20,6 +20,7 @@ struct BuiltScene {
   std::unique_ptr<SceneController> controller;
   TimeStepReport ts;
   std::vector<std::string> warnings;
+  std::vector<std::string> info;  // generator reports (packing, bonds), printed by check and run
 };
 
 // Throws SceneError for input problems found only now (particle file, region too small, time step

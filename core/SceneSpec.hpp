@@ -5,6 +5,8 @@
 #include <vector>
 
 #include "core/Wall.hpp"
+#include "generators/BondGenerator.hpp"
+#include "generators/GranulePacking.hpp"
 #include "generators/RandomInsertion.hpp"
 #include "models/BondMaterial.hpp"
 #include "models/Material.hpp"
@@ -22,6 +24,13 @@ struct DiePressingSpec {
   double hold_time = 0;           // [s]
   bool withdraw = true;
   double withdraw_speed = 0;      // [m/s], default = punch_speed
+};
+
+// One granule: generated (packing + bonds) or loaded from a template, placed at `center`.
+struct GranuleSource {
+  std::optional<GranuleSpec> generate;
+  std::string template_file;
+  Vec3 center;
 };
 
 struct CrushSpec {
@@ -45,6 +54,7 @@ struct SceneSpec {
   std::vector<InsertionSpec> insertions;
   std::string particle_file;
   int particle_file_material = 0;
+  std::optional<GranuleSource> granule;
 
   std::vector<Wall> walls;
 
@@ -53,6 +63,7 @@ struct SceneSpec {
   std::string bond_model;  // "elastic" or "elastic_plastic"; empty: no bonds
   std::string bond_file;
   int bond_file_material = 0;
+  std::optional<BondSpec> bond_generate;  // bonds between neighbours of a generated granule
 
   // Time step: absolute, or a fraction of the critical step.
   double dt = 0;

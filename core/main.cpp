@@ -8,6 +8,7 @@
 #include "core/Benchmark.hpp"
 #include "core/JsonReader.hpp"
 #include "core/SceneRunner.hpp"
+#include "generators/GranuleTemplate.hpp"
 #include "scenes/SceneTypes.hpp"
 
 namespace {
@@ -34,6 +35,12 @@ int main(int argc, char** argv) {
   auto* check = app.add_subcommand("check", "Validate a scene and print what the run will be (counts, models, time steps, cost).");
   check->add_option("scene", scene, "Scene file (JSON)")->required();
   check->add_option("--threads", threads, "OpenMP threads assumed for the estimate");
+
+  std::string granule_out = "granule.h5";
+  auto* gen = app.add_subcommand("generate-granule",
+                                 "Generate the granule of a scene file (packing and bonds) and save it as an HDF5 template.");
+  gen->add_option("scene", scene, "Scene file whose /particles/granule and /bonds/generate describe the granule")->required();
+  gen->add_option("--out", granule_out, "Template file to write")->capture_default_str();
 
   gp::BenchOptions bo;
   auto* bench = app.add_subcommand("bench", "Time the compression of a dense die bed: particle-steps/s and contact-updates/s.");
@@ -68,6 +75,33 @@ int main(int argc, char** argv) {
       return r.exit_code == 3 ? kUnstable : r.exit_code;
     }
     if (*bench) return gp::run_benchmark(bo, std::cout);
+    if (*gen) {
+      const gp::SceneSpec spec = gp::read_scene(scene);
+      if (!spec.granule || !spec.granule->generate) throw gp::SceneError(scene + ": /particles: no \"granule\" to generate\n");
+      gp::BuiltScene b = gp::build_scene(spec, gp::make_scene_controller(spec));
+      gp::GranuleTemplate t;
+      std::string report;
+      for (const auto& line : b.info) report += line;
+      std::cout << report;
+      const gp::Vec3 c = spec.granule->center;
+      std::vector<int> slot(b.sys.p.size());
+      for (std::size_t k = 0; k < slot.size(); ++k) slot[b.sys.p.id[k]] = int(k);
+      for (std::size_t q = 0; q < slot.size(); ++q) {
+        t.x.push_back(b.sys.p.x[slot[q]] - c);
+        t.r.push_back(b.sys.p.r[slot[q]]);
+        t.material.push_back(b.sys.p.material[slot[q]]);
+      }
+      const gp::BondList& bl = b.sys.bonds;
+      for (std::size_t k = 0; k < bl.size(); ++k)
+        t.bonds.add(b.sys.p.id[bl.i[k]], b.sys.p.id[bl.j[k]], bl.diameter[k], bl.length0[k], bl.material[k]);
+      for (const auto& m : spec.materials) t.material_names.push_back(m.name);
+      for (const auto& m : spec.bond_materials) t.bond_material_names.push_back(m.name);
+      t.report = report;
+      gp::save_granule_template(granule_out, t);
+      std::cout << "granule template written to " << granule_out << " (" << t.r.size() << " particles, " << t.bonds.size()
+                << " bonds)\n";
+      return kOk;
+    }
   } catch (const gp::SceneError& e) {
     std::cerr << "error: invalid input\n" << e.what();
     return kBadInput;
