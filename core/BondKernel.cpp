@@ -46,8 +46,10 @@ class BondKernelImpl final : public BondKernel {
       if (norm2(b.normal[k]) > 0) {
         const Vec3 a = b.normal[k];
         const double spin = 0.5 * dot(p.w[i] + p.w[j], kin.n) * dt;
-        for (Vec3* v : {&b.tangential[k], &b.torsion[k], &b.bending[k]})
-          *v = rotate_about(rotate_from_to(*v, a, kin.n), kin.n, spin);
+        const Rotation rot = bond_rotation(a, kin.n, spin);
+        b.tangential[k] = rot(b.tangential[k]);
+        b.torsion[k] = rot(b.torsion[k]);
+        b.bending[k] = rot(b.bending[k]);
         // Keep them exactly in (or along) the bond frame despite round-off.
         b.tangential[k] -= kin.n * dot(b.tangential[k], kin.n);
         b.bending[k] -= kin.n * dot(b.bending[k], kin.n);

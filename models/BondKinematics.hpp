@@ -52,6 +52,36 @@ inline Vec3 rotate_from_to(const Vec3& v, const Vec3& a, const Vec3& b) {
   return v * c + cross(k, v) * s + k * (dot(k, v) * (1 - c));
 }
 
+// A 3x3 rotation, built once per bond and step and applied to all its stored vectors.
+struct Rotation {
+  double m[3][3];
+  Vec3 operator()(const Vec3& v) const {
+    return {m[0][0] * v.x + m[0][1] * v.y + m[0][2] * v.z, m[1][0] * v.x + m[1][1] * v.y + m[1][2] * v.z,
+            m[2][0] * v.x + m[2][1] * v.y + m[2][2] * v.z};
+  }
+  // Rotation about unit axis k by the angle with cosine c and sine s (Rodrigues).
+  static Rotation about(const Vec3& k, double c, double s) {
+    const double t = 1 - c;
+    return {{{c + t * k.x * k.x, t * k.x * k.y - s * k.z, t * k.x * k.z + s * k.y},
+             {t * k.y * k.x + s * k.z, c + t * k.y * k.y, t * k.y * k.z - s * k.x},
+             {t * k.z * k.x - s * k.y, t * k.z * k.y + s * k.x, c + t * k.z * k.z}}};
+  }
+  Rotation then(const Rotation& b) const {  // b after this
+    Rotation r;
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) r.m[i][j] = b.m[i][0] * m[0][j] + b.m[i][1] * m[1][j] + b.m[i][2] * m[2][j];
+    return r;
+  }
+};
+
+// The bond's turn from direction a to b (smallest rotation), followed by a spin about b by angle t.
+inline Rotation bond_rotation(const Vec3& a, const Vec3& b, double t) {
+  const Vec3 axis = cross(a, b);
+  const double s = norm(axis), c = dot(a, b);
+  const Rotation turn = s < 1e-300 ? Rotation::about({1, 0, 0}, 1, 0) : Rotation::about(axis / s, c, s);
+  return turn.then(Rotation::about(b, std::cos(t), std::sin(t)));
+}
+
 // Rotates v about unit axis n by angle t.
 inline Vec3 rotate_about(const Vec3& v, const Vec3& n, double t) {
   const double c = std::cos(t), s = std::sin(t);

@@ -254,3 +254,38 @@ TEST_CASE("A free bonded cluster conserves momentum, angular momentum and energy
   CHECK(energy() == Approx(e0).epsilon(1e-3));
   CHECK(s.bonds_broken == 0);
 }
+
+TEST_CASE("Bonded pairs exchange no contact force; a broken bond becomes a contact at once", "[bond][contact]") {
+  // Two spheres overlapping by 10 % of a radius, held by a bond at that length (no bond force).
+  BondMaterial m = bond_material();
+  m.fracture_strain_tension = 1e-3;
+  Interaction ia;
+  ia.restitution = 0.5;
+  ia.sliding_friction = 0.5;
+  System s = one_material_system(Material{"p", 2500, 1e8, 0.3}, ia);
+  const double l0 = 1.9 * R;
+  s.p.add({0, 0, 0}, R, 2500, 0);
+  s.p.add({l0, 0, 0}, R, 2500, 0);
+  s.bond_materials = {m};
+  s.bonds.add(0, 1, d, l0);
+  auto ck = kernel(s);
+  auto bk = make_bond_kernel("elastic_plastic");
+  s.dt = 1e-9;
+  start(s, *ck, 0.2 * R);
+  bk->compute(s);
+  CHECK(norm(s.p.f[0]) < 1e-12);  // overlapping, but bonded: no contact force, and the bond is unstrained
+  // Pull them apart fast enough to break the bond within a few steps: the contact pushes back at once.
+  s.p.v[0] = {-2.0, 0, 0};
+  s.p.v[1] = {2.0, 0, 0};
+  int q = 0;
+  for (; q < 200 && !s.bonds.broken[0]; ++q) step(s, *ck, bk.get());
+  REQUIRE(s.bonds.broken[0] == 1);
+  CHECK(norm(s.p.f[1]) == 0.0);  // the step it breaks it carries nothing, and the contact was skipped
+  // The next force evaluation (no neighbour rebuild in between) already sees the contact: the
+  // spheres still overlap, so 1 is pushed away from 0.
+  const long rebuilds = s.search.rebuilds;
+  step(s, *ck, bk.get());
+  CHECK(s.search.rebuilds == rebuilds);
+  CHECK(norm(s.p.x[1] - s.p.x[0]) < 2 * R);
+  CHECK(s.p.f[1].x > 0);
+}
