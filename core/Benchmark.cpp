@@ -12,6 +12,9 @@
 #include "core/Integrator.hpp"
 #include "core/ParticleFile.hpp"
 #include "core/TimeStep.hpp"
+#include "core/BondKernel.hpp"
+#include "generators/BondGenerator.hpp"
+#include "generators/GranulePacking.hpp"
 #include "generators/RandomInsertion.hpp"
 
 namespace gp {
@@ -85,7 +88,63 @@ void settle_bed(System& s, long n, std::ostream& out) {
 
 }  // namespace
 
+// Bond-updates per second: a granule of about 4,000 particles and 30,000 elastic-plastic bonds,
+// the bond loop alone (no contacts), particles vibrating slightly.
+void bond_benchmark(const BenchOptions& o, const std::vector<int>& threads, std::ostream& out) {
+  System s;
+  s.materials = {Material{"m", 2600, 7e10, 0.2}};
+  GranuleSpec g;
+  g.diameter = 500e-6;
+  g.porosity = 0.4;
+  g.target_count = 4000;
+  g.seed = 3;
+  g.components = {{0, 2600, 1, 15e-6, 20e-6, 27e-6}};
+  pack_granule(g, s.p);
+  BondSpec bs;
+  bs.max_gap = 0.3;
+  bs.diameter_fraction = 0.5;
+  generate_bonds(s.p, bs, s.bonds);
+  BondMaterial m;
+  m.young = 2e9;
+  m.poisson = 0.184;
+  m.yield_strength = 2e6;
+  m.fracture_strain_tension = 0.5;
+  s.bond_materials = {m};
+  s.dt = 0.2 * std::min(bond_time_steps(s).axial, bond_time_steps(s).rotational);
+  std::uint64_t st = 12345;
+  auto u = [&] { st = st * 6364136223846793005ULL + 1442695040888963407ULL; return double(st >> 11) / 9007199254740992.0 - 0.5; };
+  for (std::size_t i = 0; i < s.p.size(); ++i) { s.p.v[i] = {u() * 1e-3, u() * 1e-3, u() * 1e-3}; s.p.w[i] = {u(), u(), u()}; }
+  for (int nt : threads) {
+    omp_set_num_threads(nt);
+    std::vector<double> secs;
+    for (int rep = 0; rep < o.repeats; ++rep) {
+      System q = s;
+      auto k = make_bond_kernel("elastic_plastic");
+      q.p.f.assign(q.p.size(), Vec3{});
+      k->compute(q);
+      const auto t0 = std::chrono::steady_clock::now();
+      for (long i = 0; i < o.steps; ++i) {
+        for (std::size_t p = 0; p < q.p.size(); ++p) q.p.x[p] += q.p.v[p] * q.dt;  // move a little
+        k->compute(q);
+      }
+      secs.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    }
+    std::sort(secs.begin(), secs.end());
+    const double med = secs[secs.size() / 2];
+    out << "granupress-bonds particles=" << s.p.size() << " bonds=" << s.bonds.size() << " steps=" << o.steps
+        << " threads=" << nt << " median_seconds=" << med << " bond_updates_per_s=" << double(s.bonds.size()) * o.steps / med
+        << "\n";
+  }
+}
+
 int run_benchmark(const BenchOptions& o, std::ostream& out) {
+  std::vector<int> threads = o.thread_counts;
+  if (threads.empty()) {
+    threads.push_back(1);
+    if (omp_get_num_procs() > 1) threads.push_back(omp_get_num_procs());
+  }
+  if (o.what == "bonds" || o.what == "all") bond_benchmark(o, threads, out);
+  if (o.what == "bonds") return 0;
   System base = bench_system();
   if (std::filesystem::exists(o.bed_cache)) {
     read_particle_csv(o.bed_cache, kDensity, 0, base.p);
@@ -106,11 +165,6 @@ int run_benchmark(const BenchOptions& o, std::ostream& out) {
   double top = 0;
   for (std::size_t i = 0; i < base.p.size(); ++i) top = std::max(top, base.p.x[i].z + base.p.r[i]);
 
-  std::vector<int> threads = o.thread_counts;
-  if (threads.empty()) {
-    threads.push_back(1);
-    if (omp_get_num_procs() > 1) threads.push_back(omp_get_num_procs());
-  }
   out << std::setprecision(4);
   for (int nt : threads) {
     omp_set_num_threads(nt);

@@ -13,6 +13,7 @@ struct BenchOptions {
   std::string bed_cache = "build/bench_bed_20000.csv";
   std::string lammps_data;
   std::vector<int> thread_counts;
+  std::string what = "all";  // "contacts", "bonds" or "all"
 };
 
 int run_benchmark(const BenchOptions& o, std::ostream& out);

@@ -50,6 +50,7 @@ int main(int argc, char** argv) {
   bench->add_option("--bed", bo.bed_cache, "Settled bed CSV: loaded if it exists, else created and saved there")->capture_default_str();
   bench->add_option("--lammps-data", bo.lammps_data, "Also write the settled bed as a LIGGGHTS data file");
   bench->add_option("--threads", bo.thread_counts, "Thread counts to time (default: 1 and all)");
+  bench->add_option("--what", bo.what, "contacts, bonds or all")->check(CLI::IsMember({"contacts", "bonds", "all"}))->capture_default_str();
 
   try {
     app.parse(argc, argv);
