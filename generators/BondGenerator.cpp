@@ -1,4 +1,5 @@
 #include "generators/BondGenerator.hpp"
+#include "generators/PolydisperseSearch.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -57,59 +58,19 @@ BondReport generate_bonds(const Particles& p, const BondSpec& spec, BondList& bo
   rep.particles = n;
   if (n == 0) return rep;
 
-  // Cell grid over the range, sized for the median particle. Each pair is tested once, from its
-  // larger particle (ties: the lower index), which scans the cells within the largest centre
-  // distance such a bond can have, 2 r_i + max gap (a fraction applies to the smaller diameter,
-  // at most 2 r_i): small particles scan few cells, and the cost is O(N) for a bounded size ratio.
+  // Each pair is tested once, within the largest centre distance a bond can have from its larger
+  // particle: 2 r_i + max gap (a fraction applies to the smaller diameter, at most 2 r_i).
   const Vec3* x = p.x.data() + first;
   const double* r = p.r.data() + first;
-  Vec3 lo = x[0], hi = x[0];
-  for (int i = 0; i < n; ++i)
-    for (int k = 0; k < 3; ++k) { lo[k] = std::min(lo[k], x[i][k]); hi[k] = std::max(hi[k], x[i][k]); }
-  std::vector<double> rs(r, r + n);
-  std::nth_element(rs.begin(), rs.begin() + n / 2, rs.end());
-  const double r_med = rs[n / 2];
   const double g_pos = std::max(spec.max_gap, 0.0);
-  auto reach = [&](double ri) { return 2 * ri + (absolute ? g_pos : g_pos * 2 * ri); };
-  const double extent = std::max({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z});
-  const double h = std::max({reach(r_med), extent / 160, 1e-300});  // at most ~4e6 cells
-  int dim[3];
-  for (int k = 0; k < 3; ++k) dim[k] = std::max(1, int((hi[k] - lo[k]) / h) + 1);
-  auto coord = [&](const Vec3& q, int k) { return std::clamp(int((q[k] - lo[k]) / h), 0, dim[k] - 1); };
-  const std::size_t ncell = std::size_t(dim[0]) * dim[1] * dim[2];
-  std::vector<int> start(ncell + 1, 0), cell_of(n), sorted(n);
-  for (int i = 0; i < n; ++i) {
-    cell_of[i] = int((std::size_t(coord(x[i], 2)) * dim[1] + coord(x[i], 1)) * dim[0] + coord(x[i], 0));
-    ++start[cell_of[i] + 1];
-  }
-  for (std::size_t c = 0; c < ncell; ++c) start[c + 1] += start[c];
-  {
-    std::vector<int> fill(start.begin(), start.end() - 1);
-    for (int i = 0; i < n; ++i) sorted[fill[cell_of[i]]++] = i;
-  }
-
   std::vector<std::pair<int, int>> found;
-  for (int i = 0; i < n; ++i) {
-    const int k = int(std::ceil(reach(r[i]) / h));
-    int c0[3], c1[3];
-    for (int a = 0; a < 3; ++a) {
-      const int ci = coord(x[i], a);
-      c0[a] = std::max(ci - k, 0);
-      c1[a] = std::min(ci + k, dim[a] - 1);
-    }
-    for (int cz = c0[2]; cz <= c1[2]; ++cz)
-      for (int cy = c0[1]; cy <= c1[1]; ++cy)
-        for (int cx = c0[0]; cx <= c1[0]; ++cx) {
-          const std::size_t c = (std::size_t(cz) * dim[1] + cy) * dim[0] + cx;
-          for (int s = start[c]; s < start[c + 1]; ++s) {
-            const int j = sorted[s];
-            if (r[j] > r[i] || (r[j] == r[i] && j <= i)) continue;  // tested from the other side
-            const double scale = absolute ? 1.0 : 2 * std::min(r[i], r[j]);
-            const double gap = norm(x[j] - x[i]) - (r[i] + r[j]);
-            if (gap >= spec.min_gap * scale && gap <= spec.max_gap * scale) found.emplace_back(std::min(i, j), std::max(i, j));
-          }
-        }
-  }
+  for_each_nearby_pair(x, r, n, [&](double ri) { return 2 * ri + (absolute ? g_pos : g_pos * 2 * ri); },
+                       [&](int i, int j) {
+                         const double scale = absolute ? 1.0 : 2 * std::min(r[i], r[j]);
+                         const double gap = norm(x[j] - x[i]) - (r[i] + r[j]);
+                         if (gap >= spec.min_gap * scale && gap <= spec.max_gap * scale)
+                           found.emplace_back(std::min(i, j), std::max(i, j));
+                       });
   std::sort(found.begin(), found.end());  // bond order independent of the grid
 
   DisjointSets sets(n);

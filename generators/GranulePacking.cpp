@@ -1,4 +1,5 @@
 #include "generators/GranulePacking.hpp"
+#include "generators/PolydisperseSearch.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -130,50 +131,10 @@ void build_pairs(const std::vector<Vec3>& x, const std::vector<double>& r, doubl
   pj.clear();
   const int n = int(x.size());
   if (n < 2) return;
-  Vec3 lo = x[0], hi = x[0];
-  for (const Vec3& p : x)
-    for (int k = 0; k < 3; ++k) { lo[k] = std::min(lo[k], p[k]); hi[k] = std::max(hi[k], p[k]); }
-  std::vector<double> rs = r;
-  std::nth_element(rs.begin(), rs.begin() + n / 2, rs.end());
-  const double r_med = rs[n / 2];
-  const double extent = std::max({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z});
-  const double h = std::max({2 * r_med + skin, extent / 160, 1e-300});  // at most ~4e6 cells
-  int dim[3];
-  for (int k = 0; k < 3; ++k) dim[k] = std::max(1, int((hi[k] - lo[k]) / h) + 1);
-  auto coord = [&](const Vec3& p, int k) { return std::clamp(int((p[k] - lo[k]) / h), 0, dim[k] - 1); };
-  // Counting sort of particles by cell (CSR).
-  const std::size_t ncell = std::size_t(dim[0]) * dim[1] * dim[2];
-  std::vector<int> start(ncell + 1, 0), cell_of(n), sorted(n);
-  for (int i = 0; i < n; ++i) {
-    cell_of[i] = int((std::size_t(coord(x[i], 2)) * dim[1] + coord(x[i], 1)) * dim[0] + coord(x[i], 0));
-    ++start[cell_of[i] + 1];
-  }
-  for (std::size_t c = 0; c < ncell; ++c) start[c + 1] += start[c];
-  {
-    std::vector<int> fill(start.begin(), start.end() - 1);
-    for (int i = 0; i < n; ++i) sorted[fill[cell_of[i]]++] = i;
-  }
-  for (int i = 0; i < n; ++i) {
-    const double reach = 2 * r[i] + skin;
-    const int k = int(std::ceil(reach / h));
-    int c0[3], c1[3];
-    for (int a = 0; a < 3; ++a) {
-      const int ci = coord(x[i], a);
-      c0[a] = std::max(ci - k, 0);
-      c1[a] = std::min(ci + k, dim[a] - 1);
-    }
-    for (int cz = c0[2]; cz <= c1[2]; ++cz)
-      for (int cy = c0[1]; cy <= c1[1]; ++cy)
-        for (int cx = c0[0]; cx <= c1[0]; ++cx) {
-          const std::size_t c = (std::size_t(cz) * dim[1] + cy) * dim[0] + cx;
-          for (int s = start[c]; s < start[c + 1]; ++s) {
-            const int j = sorted[s];
-            if (r[j] > r[i] || (r[j] == r[i] && j <= i)) continue;  // found from the other side
-            const double cut = r[i] + r[j] + skin;
-            if (norm2(x[j] - x[i]) < cut * cut) { pi.push_back(std::min(i, j)); pj.push_back(std::max(i, j)); }
-          }
-        }
-  }
+  for_each_nearby_pair(x.data(), r.data(), n, [&](double ri) { return 2 * ri + skin; }, [&](int i, int j) {
+    const double cut = r[i] + r[j] + skin;
+    if (norm2(x[j] - x[i]) < cut * cut) { pi.push_back(std::min(i, j)); pj.push_back(std::max(i, j)); }
+  });
   // Sorted by (i, j): the sweep order, and so the result, does not depend on the grid.
   std::vector<std::size_t> order(pi.size());
   std::iota(order.begin(), order.end(), 0);

@@ -78,6 +78,18 @@ System bed(double mu_wall, bool die, int n, double restitution, double mu, doubl
   return s;
 }
 
+// Runs until the fastest particle is slower than 0.1 mm/s (at least 0.1 s, at most 1.5 s).
+void settle(System& s, ForceKernel& k) {
+  double vmax = 1;
+  while (s.time < 1.5 && !(s.time > 0.1 && vmax < 1e-4)) {
+    step(s, k);
+    if (s.step % 500 == 0) {
+      vmax = 0;
+      for (const auto& v : s.p.v) vmax = std::max(vmax, norm(v));
+    }
+  }
+}
+
 double total_weight(const System& s) {
   double m = 0;
   for (double x : s.p.m) m += x;
@@ -91,14 +103,7 @@ TEST_CASE("Settled bed in a frictionless box: floor force equals the weight", "[
   auto k = kernel(s);
   s.dt = 0.2 * rayleigh_time_step(s);
   start(s, *k, 1e-4);
-  double vmax = 1;
-  while (s.time < 1.5 && !(s.time > 0.1 && vmax < 1e-4)) {
-    step(s, *k);
-    if (s.step % 500 == 0) {
-      vmax = 0;
-      for (const auto& v : s.p.v) vmax = std::max(vmax, norm(v));
-    }
-  }
+  settle(s, *k);
   // Average over a short window to remove the residual vibration.
   double f = 0;
   const int nav = 2000;
@@ -115,14 +120,7 @@ TEST_CASE("Settled bed in a die with wall friction: the base carries less than t
   auto k = kernel(s);
   s.dt = 0.2 * rayleigh_time_step(s);
   start(s, *k, 1e-4);
-  double vmax = 1;
-  while (s.time < 1.5 && !(s.time > 0.1 && vmax < 1e-4)) {
-    step(s, *k);
-    if (s.step % 500 == 0) {
-      vmax = 0;
-      for (const auto& v : s.p.v) vmax = std::max(vmax, norm(v));
-    }
-  }
+  settle(s, *k);
   double f = 0, axial = 0;
   const int nav = 1000;
   for (int i = 0; i < nav; ++i) {
