@@ -155,18 +155,23 @@ std::string JsonObject::string(const std::string& key, const std::vector<std::st
   return s;
 }
 
-std::vector<double> JsonObject::numbers(const std::string& key, std::size_t count) {
+const json* JsonObject::fixed_array(const std::string& key, std::size_t count, const std::string& what) {
   const json* v = get(key);
-  std::vector<double> out(count, 0.0);
-  const std::string what = "an array of " + std::to_string(count) + " finite numbers";
   if (!v) {
     if (j_) d_->error(sub(key), "missing required key; allowed: " + what);
-    return out;
+    return nullptr;
   }
   if (!v->is_array() || v->size() != count) {
     d_->error(sub(key), "found " + type_name(*v) + " " + show(*v) + ", allowed: " + what);
-    return out;
+    return nullptr;
   }
+  return v;
+}
+
+std::vector<double> JsonObject::numbers(const std::string& key, std::size_t count) {
+  std::vector<double> out(count, 0.0);
+  const json* v = fixed_array(key, count, "an array of " + std::to_string(count) + " finite numbers");
+  if (!v) return out;
   for (std::size_t i = 0; i < count; ++i) {
     if (!(*v)[i].is_number() || !std::isfinite((*v)[i].get<double>())) {
       d_->error(sub(key) + "/" + std::to_string(i), "found " + show((*v)[i]) + ", allowed: a finite number");
@@ -196,17 +201,9 @@ Vec3 JsonObject::vec3(const std::string& key, std::optional<Vec3> def, bool unit
 }
 
 std::vector<std::string> JsonObject::strings(const std::string& key, std::size_t count) {
-  const json* v = get(key);
   std::vector<std::string> out(count);
-  const std::string what = "an array of " + std::to_string(count) + " strings";
-  if (!v) {
-    if (j_) d_->error(sub(key), "missing required key; allowed: " + what);
-    return out;
-  }
-  if (!v->is_array() || v->size() != count) {
-    d_->error(sub(key), "found " + type_name(*v) + " " + show(*v) + ", allowed: " + what);
-    return out;
-  }
+  const json* v = fixed_array(key, count, "an array of " + std::to_string(count) + " strings");
+  if (!v) return out;
   for (std::size_t i = 0; i < count; ++i) {
     if (!(*v)[i].is_string()) d_->error(sub(key) + "/" + std::to_string(i), "found " + show((*v)[i]) + ", allowed: a string");
     else out[i] = (*v)[i].get<std::string>();

@@ -62,6 +62,8 @@ class JsonObject {
 
  private:
   const json* get(const std::string& key);
+  // The value at key when it is an array of exactly count entries; else records the error, nullptr.
+  const json* fixed_array(const std::string& key, std::size_t count, const std::string& what);
   std::string sub(const std::string& key) const { return path_ + "/" + key; }
   const json* j_;
   std::string path_;

@@ -43,15 +43,6 @@ inline BondKinematics bond_kinematics(const Vec3& xi, const Vec3& xj, const Vec3
   return k;
 }
 
-// Rotates v by the smallest rotation that takes unit vector a to unit vector b (Rodrigues).
-inline Vec3 rotate_from_to(const Vec3& v, const Vec3& a, const Vec3& b) {
-  const Vec3 axis = cross(a, b);
-  const double s = norm(axis), c = dot(a, b);
-  if (s < 1e-300) return c > 0 ? v : -v;  // no turn (or a half turn: cannot happen within one step)
-  const Vec3 k = axis / s;
-  return v * c + cross(k, v) * s + k * (dot(k, v) * (1 - c));
-}
-
 // A 3x3 rotation, built once per bond and step and applied to all its stored vectors.
 struct Rotation {
   double m[3][3];
