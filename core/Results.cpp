@@ -9,7 +9,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include <hdf5.h>
+#include "core/Hdf5.hpp"
 
 #include "Version.hpp"
 
@@ -17,41 +17,8 @@ namespace gp {
 
 namespace {
 
-void check(herr_t e, const char* what) {
-  if (e < 0) throw std::runtime_error(std::string("HDF5 error: ") + what);
-}
-
-void attr_string(hid_t obj, const std::string& name, const std::string& value) {
-  hid_t type = H5Tcopy(H5T_C_S1);
-  H5Tset_size(type, std::max<std::size_t>(value.size(), 1));
-  H5Tset_strpad(type, H5T_STR_NULLTERM);
-  hid_t space = H5Screate(H5S_SCALAR);
-  if (H5Aexists(obj, name.c_str()) > 0) H5Adelete(obj, name.c_str());
-  hid_t a = H5Acreate2(obj, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT);
-  check(H5Awrite(a, type, value.c_str()), "attribute write");
-  H5Aclose(a);
-  H5Sclose(space);
-  H5Tclose(type);
-}
-
-void attr_double(hid_t obj, const std::string& name, double value) {
-  hid_t space = H5Screate(H5S_SCALAR);
-  if (H5Aexists(obj, name.c_str()) > 0) H5Adelete(obj, name.c_str());
-  hid_t a = H5Acreate2(obj, name.c_str(), H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, H5P_DEFAULT);
-  check(H5Awrite(a, H5T_NATIVE_DOUBLE, &value), "attribute write");
-  H5Aclose(a);
-  H5Sclose(space);
-}
-
-void write_dataset(hid_t loc, const std::string& name, const double* data, hsize_t rows, hsize_t cols) {
-  hsize_t dims[2] = {rows, cols};
-  hid_t space = H5Screate_simple(cols == 1 ? 1 : 2, dims, nullptr);
-  hid_t d = H5Dcreate2(loc, name.c_str(), H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-  if (d < 0) throw std::runtime_error("HDF5: cannot create dataset " + name);
-  check(H5Dwrite(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), "dataset write");
-  H5Dclose(d);
-  H5Sclose(space);
-}
+using h5::check;
+using h5::write_dataset;
 
 hid_t open_file(const std::string& path) {
   hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
@@ -75,12 +42,12 @@ Results::Results(const std::string& dir, const std::vector<std::string>& columns
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // errors are reported by our own checks
   hid_t f = H5Fcreate(h5_path().c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
   if (f < 0) throw std::runtime_error("cannot create " + h5_path());
-  attr_string(f, "scene_json", scene_text);
-  attr_string(f, "scene_file", scene_file);
-  attr_string(f, "granupress_version", kVersion);
-  attr_string(f, "git_commit", kGitCommit);
-  attr_string(f, "date_utc", now_iso());
-  attr_double(f, "threads", threads);
+  h5::write_attr(f, "scene_json", scene_text);
+  h5::write_attr(f, "scene_file", scene_file);
+  h5::write_attr(f, "granupress_version", kVersion);
+  h5::write_attr(f, "git_commit", kGitCommit);
+  h5::write_attr(f, "date_utc", now_iso());
+  h5::write_attr(f, "threads", threads);
   hid_t g = H5Gcreate2(f, "series", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
   // One extendible 1-D dataset per column.
   for (const auto& c : columns_) {
@@ -159,15 +126,10 @@ void Results::snapshot(double time, const Particles& p, const std::string& label
     for (std::size_t q = 0; q < bonds->size(); ++q)
       if (!bonds->broken[q]) { ends.push_back(p.id[bonds->i[q]]); ends.push_back(p.id[bonds->j[q]]); }
     nb = ends.size() / 2;
-    hsize_t dims[2] = {nb, 2};
-    hid_t space = H5Screate_simple(2, dims, nullptr);
-    hid_t dset = H5Dcreate2(g, "bonds", H5T_NATIVE_INT, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-    if (nb > 0) check(H5Dwrite(dset, H5T_NATIVE_INT, H5S_ALL, H5S_ALL, H5P_DEFAULT, ends.data()), "bond write");
-    H5Dclose(dset);
-    H5Sclose(space);
+    write_dataset(g, "bonds", ends.data(), nb, 2);
   }
-  attr_double(g, "time_s", time);
-  if (!label.empty()) attr_string(g, "label", label);
+  h5::write_attr(g, "time_s", time);
+  if (!label.empty()) h5::write_attr(g, "label", label);
   H5Gclose(g);
   H5Fclose(f);
   snaps_.push_back({k, time, n, nb});
@@ -179,8 +141,8 @@ void Results::summary(const std::map<std::string, double>& values, const std::ma
   hid_t f = open_file(h5_path());
   hid_t g = H5Lexists(f, "summary", H5P_DEFAULT) > 0 ? H5Gopen2(f, "summary", H5P_DEFAULT)
                                                        : H5Gcreate2(f, "summary", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-  for (const auto& [k, v] : values) attr_double(g, k, v);
-  for (const auto& [k, v] : text) attr_string(g, k, v);
+  for (const auto& [k, v] : values) h5::write_attr(g, k, v);
+  for (const auto& [k, v] : text) h5::write_attr(g, k, v);
   H5Gclose(g);
   H5Fclose(f);
 }

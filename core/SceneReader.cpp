@@ -306,10 +306,15 @@ void read_bonds(JsonObject& root, SceneSpec& s) {
   b->finish();
 }
 
-CrushSpec read_crush(JsonObject& o, const SceneSpec& s) {
-  CrushSpec c;
+std::vector<std::string> wall_names(const SceneSpec& s) {
   std::vector<std::string> names;
   for (const auto& w : s.walls) names.push_back(w.name);
+  return names;
+}
+
+CrushSpec read_crush(JsonObject& o, const SceneSpec& s) {
+  CrushSpec c;
+  const std::vector<std::string> names = wall_names(s);
   c.bottom = o.string("bottom_wall", names);
   c.top = o.string("top_wall", names);
   c.plate_speed = o.number("plate_speed_m_s", 0, 1e3, std::nullopt, true, "m/s");
@@ -323,8 +328,7 @@ CrushSpec read_crush(JsonObject& o, const SceneSpec& s) {
 
 DiePressingSpec read_die_pressing(JsonObject& o, const SceneSpec& s) {
   DiePressingSpec d;
-  std::vector<std::string> names;
-  for (const auto& w : s.walls) names.push_back(w.name);
+  const std::vector<std::string> names = wall_names(s);
   d.die = o.string("die_wall", names);
   d.punch = o.string("punch_wall", names);
   d.floor = o.string("floor_wall", names);

@@ -6,21 +6,11 @@
 #include <stdexcept>
 
 #include "Version.hpp"
+#include "core/Hdf5.hpp"
 
 namespace gp {
 
 namespace {
-
-template <class T>
-void write(hid_t loc, const char* name, hid_t type, const T* data, hsize_t rows, hsize_t cols = 1) {
-  hsize_t dims[2] = {rows, cols};
-  hid_t space = H5Screate_simple(cols == 1 ? 1 : 2, dims, nullptr);
-  hid_t d = H5Dcreate2(loc, name, type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-  if (d < 0 || (rows > 0 && H5Dwrite(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0))
-    throw std::runtime_error(std::string("HDF5: cannot write ") + name);
-  H5Dclose(d);
-  H5Sclose(space);
-}
 
 template <class T>
 std::vector<T> read(hid_t loc, const char* name, hid_t type, const std::string& path, std::size_t per_row = 1) {
@@ -35,29 +25,6 @@ std::vector<T> read(hid_t loc, const char* name, hid_t type, const std::string& 
   H5Sclose(space);
   H5Dclose(d);
   return out;
-}
-
-void attr(hid_t obj, const char* name, const std::string& v) {
-  hid_t type = H5Tcopy(H5T_C_S1);
-  H5Tset_size(type, std::max<std::size_t>(v.size(), 1));
-  hid_t space = H5Screate(H5S_SCALAR);
-  hid_t a = H5Acreate2(obj, name, type, space, H5P_DEFAULT, H5P_DEFAULT);
-  H5Awrite(a, type, v.c_str());
-  H5Aclose(a);
-  H5Sclose(space);
-  H5Tclose(type);
-}
-
-std::string attr(hid_t obj, const char* name) {
-  if (H5Aexists(obj, name) <= 0) return "";
-  hid_t a = H5Aopen(obj, name, H5P_DEFAULT);
-  hid_t type = H5Aget_type(a);
-  std::string v(H5Tget_size(type), '\0');
-  H5Aread(a, type, v.data());
-  H5Tclose(type);
-  H5Aclose(a);
-  while (!v.empty() && v.back() == '\0') v.pop_back();
-  return v;
 }
 
 std::string join(const std::vector<std::string>& v) {
@@ -79,22 +46,22 @@ void save_granule_template(const std::string& path, const GranuleTemplate& g) {
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   hid_t f = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
   if (f < 0) throw std::runtime_error("cannot create " + path);
-  attr(f, "material_names", join(g.material_names));
-  attr(f, "bond_material_names", join(g.bond_material_names));
-  attr(f, "report", g.report);
-  attr(f, "granupress_version", std::string(kVersion) + " (" + kGitCommit + ")");
+  h5::write_attr(f, "material_names", join(g.material_names));
+  h5::write_attr(f, "bond_material_names", join(g.bond_material_names));
+  h5::write_attr(f, "report", g.report);
+  h5::write_attr(f, "granupress_version", std::string(kVersion) + " (" + kGitCommit + ")");
   hid_t p = H5Gcreate2(f, "particles", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-  write(p, "position_m", H5T_NATIVE_DOUBLE, &g.x[0].x, g.x.size(), 3);
-  write(p, "radius_m", H5T_NATIVE_DOUBLE, g.r.data(), g.r.size());
-  write(p, "material", H5T_NATIVE_INT, g.material.data(), g.material.size());
+  h5::write_dataset(p, "position_m", &g.x[0].x, g.x.size(), 3);
+  h5::write_dataset(p, "radius_m", g.r.data(), g.r.size());
+  h5::write_dataset(p, "material", g.material.data(), g.material.size());
   H5Gclose(p);
   hid_t b = H5Gcreate2(f, "bonds", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
   const BondList& bl = g.bonds;
-  write(b, "i", H5T_NATIVE_INT, bl.i.data(), bl.size());
-  write(b, "j", H5T_NATIVE_INT, bl.j.data(), bl.size());
-  write(b, "diameter_m", H5T_NATIVE_DOUBLE, bl.diameter.data(), bl.size());
-  write(b, "length0_m", H5T_NATIVE_DOUBLE, bl.length0.data(), bl.size());
-  write(b, "material", H5T_NATIVE_INT, bl.material.data(), bl.size());
+  h5::write_dataset(b, "i", bl.i.data(), bl.size());
+  h5::write_dataset(b, "j", bl.j.data(), bl.size());
+  h5::write_dataset(b, "diameter_m", bl.diameter.data(), bl.size());
+  h5::write_dataset(b, "length0_m", bl.length0.data(), bl.size());
+  h5::write_dataset(b, "material", bl.material.data(), bl.size());
   H5Gclose(b);
   H5Fclose(f);
 }
@@ -104,9 +71,9 @@ GranuleTemplate load_granule_template(const std::string& path) {
   hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   if (f < 0) throw std::runtime_error(path + ": cannot open the granule template");
   GranuleTemplate g;
-  g.material_names = split(attr(f, "material_names"));
-  g.bond_material_names = split(attr(f, "bond_material_names"));
-  g.report = attr(f, "report");
+  g.material_names = split(h5::read_attr(f, "material_names"));
+  g.bond_material_names = split(h5::read_attr(f, "bond_material_names"));
+  g.report = h5::read_attr(f, "report");
   const auto x = read<double>(f, "particles/position_m", H5T_NATIVE_DOUBLE, path, 3);
   g.r = read<double>(f, "particles/radius_m", H5T_NATIVE_DOUBLE, path);
   g.material = read<int>(f, "particles/material", H5T_NATIVE_INT, path);
