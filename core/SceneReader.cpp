@@ -97,6 +97,43 @@ SizeDistribution read_size(JsonObject& o) {
   return d;
 }
 
+GranuleSpec read_granule_spec(JsonObject& go, const SceneSpec& s) {
+  GranuleSpec spec;
+  spec.diameter = go.number("diameter_m", 0, 1, std::nullopt, true, "m");
+  spec.porosity = go.number("porosity", 0.2, 0.95, 0.4);
+  spec.target_count = go.integer("target_count", 0, 5000000, 0);
+  spec.d_min = go.number("d_min_m", 0, spec.diameter, 0.0, false, "m");
+  spec.d_max = go.number("d_max_m", 0, spec.diameter, 0.0, false, "m");
+  if (spec.target_count == 0 && spec.d_min == 0)
+    go.diag().error(go.path(), "give \"target_count\" or \"d_min_m\" (the coarse-graining: the real sizes would put millions of particles in a granule)");
+  spec.seed = std::uint64_t(go.integer("seed", 0, 1L << 62, 1));
+  spec.quantile_basis = go.string("size_basis", {"volume", "number"}, "volume") == "number" ? SizeBasis::Number : SizeBasis::Volume;
+  spec.overlap_tolerance = go.number("overlap_tolerance", 0, 0.5, 0.01, true);
+  for (JsonObject& c : go.objects("components", true, 1)) {
+    GranuleComponent gc;
+    gc.material = material_index(s.materials, c.string("material"), c, "material");
+    if (!s.materials.empty()) gc.density = s.materials[gc.material].density;
+    gc.mass_fraction = c.number("mass_fraction", 0, 1e6, std::nullopt, true);
+    gc.d10 = c.number("d10_m", 0, 1, std::nullopt, true, "m");
+    gc.d50 = c.number("d50_m", gc.d10, 1, std::nullopt, true, "m");
+    gc.d90 = c.number("d90_m", gc.d50, 1, std::nullopt, true, "m");
+    c.finish();
+    spec.components.push_back(gc);
+  }
+  go.finish();
+  return spec;
+}
+
+// Generated granule types of the scene (single granule or bed).
+std::vector<const GranuleSpec*> generated_granules(const SceneSpec& s) {
+  std::vector<const GranuleSpec*> out;
+  if (s.granule && s.granule->generate) out.push_back(&*s.granule->generate);
+  if (s.granule_bed)
+    for (const auto& t : s.granule_bed->types)
+      if (t.generate) out.push_back(&*t.generate);
+  return out;
+}
+
 void read_particles(JsonObject& root, SceneSpec& s) {
   auto po = root.object("particles", true);
   if (!po) return;
@@ -104,36 +141,34 @@ void read_particles(JsonObject& root, SceneSpec& s) {
     GranuleSource g;
     g.center = po->vec3("center_m", Vec3{});
     if (po->has("template")) g.template_file = relative_to(s.file, po->string("template"));
-    if (auto go = po->object("granule")) {
-      GranuleSpec spec;
-      spec.diameter = go->number("diameter_m", 0, 1, std::nullopt, true, "m");
-      spec.porosity = go->number("porosity", 0.2, 0.95, 0.4);
-      spec.target_count = go->integer("target_count", 0, 5000000, 0);
-      spec.d_min = go->number("d_min_m", 0, spec.diameter, 0.0, false, "m");
-      spec.d_max = go->number("d_max_m", 0, spec.diameter, 0.0, false, "m");
-      if (spec.target_count == 0 && spec.d_min == 0)
-        go->diag().error(go->path(), "give \"target_count\" or \"d_min_m\" (the coarse-graining: the real sizes would put millions of particles in a granule)");
-      spec.seed = std::uint64_t(go->integer("seed", 0, 1L << 62, 1));
-      spec.quantile_basis = go->string("size_basis", {"volume", "number"}, "volume") == "number" ? SizeBasis::Number : SizeBasis::Volume;
-      spec.overlap_tolerance = go->number("overlap_tolerance", 0, 0.5, 0.01, true);
-      for (JsonObject& c : go->objects("components", true, 1)) {
-        GranuleComponent gc;
-        gc.material = material_index(s.materials, c.string("material"), c, "material");
-        if (!s.materials.empty()) gc.density = s.materials[gc.material].density;
-        gc.mass_fraction = c.number("mass_fraction", 0, 1e6, std::nullopt, true);
-        gc.d10 = c.number("d10_m", 0, 1, std::nullopt, true, "m");
-        gc.d50 = c.number("d50_m", gc.d10, 1, std::nullopt, true, "m");
-        gc.d90 = c.number("d90_m", gc.d50, 1, std::nullopt, true, "m");
-        c.finish();
-        spec.components.push_back(gc);
-      }
-      go->finish();
-      g.generate = spec;
-    }
+    if (auto go = po->object("granule")) g.generate = read_granule_spec(*go, s);
     if (g.generate.has_value() == !g.template_file.empty())
       po->diag().error(po->path(), "give exactly one of \"granule\" (generate one) and \"template\" (a granule.h5)");
     po->finish();
     s.granule = g;
+    return;
+  }
+  if (auto bo = po->object("granule_bed")) {
+    GranuleBedSpec bed;
+    for (JsonObject& t : bo->objects("types", true, 1)) {
+      GranuleSource g;
+      if (t.has("template")) g.template_file = relative_to(s.file, t.string("template"));
+      if (auto go = t.object("granule")) g.generate = read_granule_spec(*go, s);
+      if (g.generate.has_value() == !g.template_file.empty())
+        t.diag().error(t.path(), "give exactly one of \"granule\" (generate one) and \"template\" (a granule.h5)");
+      bed.counts.push_back(int(t.integer("count", 1, 1000000)));
+      t.finish();
+      bed.types.push_back(g);
+    }
+    bed.die = bo->string("die_wall", {}, "");
+    bed.floor = bo->string("floor_wall", {}, "");
+    bed.random_orientation = bo->string("orientation", {"random", "as_generated"}, "random") == "random";
+    bed.candidates = int(bo->integer("candidates", 1, 10000, 24));
+    bed.clearance = bo->number("clearance_fraction", 0, 1, 0.01);
+    bed.seed = std::uint64_t(bo->integer("seed", 0, 1L << 62, 1));
+    bo->finish();
+    po->finish();
+    s.granule_bed = bed;
     return;
   }
   if (po->has("file")) {
@@ -291,9 +326,9 @@ void read_bonds(JsonObject& root, SceneSpec& s) {
       go->finish();
       s.bond_generate = bs;
     }
-    if (!s.granule || !s.granule->generate)
-      b->diag().error(b->path() + "/generate", "bonds are generated only for a generated granule (/particles/granule)");
-  } else if (!(s.granule && !s.granule->template_file.empty())) {
+    if (generated_granules(s).empty())
+      b->diag().error(b->path() + "/generate", "bonds are generated only for generated granules (/particles/granule or a /particles/granule_bed type with \"granule\")");
+  } else if (!(s.granule && !s.granule->template_file.empty()) && !s.granule_bed) {
     s.bond_file = relative_to(s.file, b->string("file"));
   }
   const std::string mat = b->string("material");
@@ -333,9 +368,10 @@ DiePressingSpec read_die_pressing(JsonObject& o, const SceneSpec& s) {
   d.punch = o.string("punch_wall", names);
   d.floor = o.string("floor_wall", names);
   if (auto st = o.object("settle")) {
-    d.settle_max_time = st->number("max_time_s", 0, kInf, d.settle_max_time, true, "s");
-    d.settle_min_time = st->number("min_time_s", 0, d.settle_max_time, d.settle_min_time, false, "s");
+    d.settle_max_time = st->number("max_time_s", 0, kInf, d.settle_max_time, false, "s");
+    d.settle_min_time = st->number("min_time_s", 0, d.settle_max_time, std::min(d.settle_min_time, d.settle_max_time), false, "s");
     d.settle_speed = st->number("speed_m_s", 0, kInf, d.settle_speed, true, "m/s");
+    d.settle_gravity_factor = st->number("gravity_factor", 0, 1e7, 1.0, true);
     st->finish();
   }
   d.punch_speed = o.number("punch_speed_m_s", 0, 1e3, std::nullopt, true, "m/s");
@@ -386,16 +422,16 @@ SceneSpec read_scene_text(const std::string& text, const std::string& name) {
   }
   read_interactions(root, s);
   s.gravity = root.vec3("gravity_m_s2", Vec3{0, 0, -9.81});
-  read_particles(root, s);
   read_walls(root, s);
+  read_particles(root, s);
   read_bonds(root, s);
   // Every material pair that can meet needs an interaction.
   const int nm = int(s.materials.size());
   if (d.errors.empty()) {
     std::vector<int> used_p;
     for (const auto& ins : s.insertions) used_p.push_back(ins.material);
-    if (s.granule && s.granule->generate)
-      for (const auto& c : s.granule->generate->components) used_p.push_back(c.material);
+    for (const GranuleSpec* g : generated_granules(s))
+      for (const auto& c : g->components) used_p.push_back(c.material);
     if (!s.particle_file.empty()) used_p.push_back(s.particle_file_material);
     for (int a : used_p) {
       for (int b : used_p)
@@ -444,6 +480,32 @@ SceneSpec read_scene_text(const std::string& text, const std::string& name) {
   }
   if (s.type == "die_pressing") {
     if (auto dp = root.object("die_pressing", true)) s.die_pressing = read_die_pressing(*dp, s);
+  }
+  if (s.granule_bed) {
+    // The bed is placed in the die above the floor: by default the pressing scene's.
+    GranuleBedSpec& bed = *s.granule_bed;
+    if (bed.die.empty() && s.die_pressing) bed.die = s.die_pressing->die;
+    if (bed.floor.empty() && s.die_pressing) bed.floor = s.die_pressing->floor;
+    if (s.die_pressing) s.die_pressing->park_punch_above_bed = true;
+    auto check = [&](const std::string& name, const char* key, bool cylinder) {
+      const std::string path = "/particles/granule_bed/" + std::string(key);
+      if (name.empty()) return d.error(path, "name the wall (required outside a die_pressing scene)");
+      for (const auto& w : s.walls)
+        if (w.name == name) {
+          if (cylinder && w.type != Wall::Type::Cylinder) d.error(path, "\"" + name + "\" must be a \"cylinder\" wall");
+          if (!cylinder && w.type != Wall::Type::Plane && w.type != Wall::Type::Disc)
+            d.error(path, "\"" + name + "\" must be a \"plane\" or \"disc\" wall");
+          if (!cylinder && !(w.normal.z > 0.999)) d.error(path, "the floor's normal must point up (0, 0, 1)");
+          return;
+        }
+      d.error(path, "found \"" + name + "\", which is not a wall; allowed: " + [&] {
+        std::string a;
+        for (const auto& w : s.walls) a += (a.empty() ? "" : ", ") + w.name;
+        return a;
+      }());
+    };
+    check(bed.die, "die_wall", true);
+    check(bed.floor, "floor_wall", false);
   }
   root.finish();
   d.throw_if_any();

@@ -13,6 +13,7 @@
 #include "core/JsonReader.hpp"
 #include "core/ParticleFile.hpp"
 #include "core/Results.hpp"
+#include "generators/GranulePlacement.hpp"
 #include "generators/GranuleTemplate.hpp"
 
 namespace gp {
@@ -78,11 +79,106 @@ void GenericScene::summary(const System& s, std::map<std::string, double>& value
   out << "  final time " << s.time << " s, kinetic energy " << kinetic_energy(s) << " J\n";
 }
 
-double estimated_particle_steps_per_s(int threads) {
+CostModel estimated_cost(int threads) {
   // Measured with `granupress bench` on the 2-core development machine (see README, Performance):
-  // 8e6 particle-steps/s on one thread, 1.6 times that on two.
-  return threads <= 1 ? 8e6 : 8e6 * 1.6 * std::max(1.0, threads / 2.0);
+  // 8e6 particle-steps/s and 1.2e7 bond-updates/s on one thread; two threads 1.6 and 1.9 times that.
+  CostModel c;
+  const double more = std::max(1.0, threads / 2.0);
+  c.particle_steps_per_s = threads <= 1 ? 8e6 : 8e6 * 1.6 * more;
+  c.bond_updates_per_s = threads <= 1 ? 1.2e7 : 1.2e7 * 1.9 * more;
+  return c;
 }
+
+GranuleTemplate make_granule_type(const GranuleSource& g, const SceneSpec& spec, std::vector<std::string>& info) {
+  GranuleTemplate t;
+  const std::size_t info0 = info.size();
+  if (g.generate) {
+    Particles p;
+    const GranuleReport rep = pack_granule(*g.generate, p);
+    info.push_back(packing_report(rep, spec.materials));
+    if (spec.bond_generate) {
+      BondSpec bs = *spec.bond_generate;
+      bs.material = spec.bond_file_material;
+      info.push_back(bond_report(generate_bonds(p, bs, t.bonds)));
+    }
+    t.x = p.x;
+    t.r = p.r;
+    t.material = p.material;
+    for (const auto& m : spec.materials) t.material_names.push_back(m.name);
+    for (const auto& m : spec.bond_materials) t.bond_material_names.push_back(m.name);
+    for (std::size_t k = info0; k < info.size(); ++k) t.report += info[k];
+    return t;
+  }
+  t = load_granule_template(g.template_file);
+  // Template materials are matched to the scene's by name.
+  std::vector<int> to_scene(t.material_names.size(), -1);
+  for (std::size_t a = 0; a < t.material_names.size(); ++a)
+    for (std::size_t q = 0; q < spec.materials.size(); ++q)
+      if (spec.materials[q].name == t.material_names[a]) to_scene[a] = int(q);
+  std::vector<char> used(t.material_names.size(), 0);
+  for (int& m : t.material) {
+    if (m >= 0 && std::size_t(m) < used.size()) used[m] = 1;
+    if (m < 0 || std::size_t(m) >= to_scene.size() || to_scene[m] < 0)
+      throw std::runtime_error(g.template_file + ": the template's material \"" +
+                               (m >= 0 && std::size_t(m) < t.material_names.size() ? t.material_names[m] : "?") +
+                               "\" is not in /materials");
+    m = to_scene[m];
+  }
+  for (std::size_t a = 0; a < to_scene.size(); ++a) {
+    if (!used[a]) continue;
+    for (std::size_t c = 0; c < to_scene.size(); ++c)
+      if (used[c] && !spec.interactions.has(to_scene[a], to_scene[c]))
+        throw std::runtime_error(g.template_file + ": /interactions: no interaction for the pair " + t.material_names[a] + "-" +
+                                 t.material_names[c] + " (materials of the template)");
+    for (const auto& w : spec.walls)
+      if (!spec.interactions.has(to_scene[a], w.material))
+        throw std::runtime_error(g.template_file + ": /interactions: no interaction for the pair " + t.material_names[a] + "-" +
+                                 spec.materials[w.material].name + " (wall \"" + w.name + "\")");
+  }
+  info.push_back("granule      " + std::to_string(t.r.size()) + " particles and " + std::to_string(t.bonds.size()) +
+                 " bonds from " + g.template_file + "\n");
+  return t;
+}
+
+namespace {
+
+void place_granule_bed(const GranuleBedSpec& bed, const SceneSpec& spec, System& s, BuiltScene& b) {
+  std::vector<GranuleTemplate> types;
+  for (std::size_t k = 0; k < bed.types.size(); ++k) {
+    b.info.push_back("granule type " + std::to_string(k + 1) + " (" + std::to_string(bed.counts[k]) + " copies)\n");
+    types.push_back(make_granule_type(bed.types[k], spec, b.info));
+  }
+  std::vector<const GranuleTemplate*> ptrs;
+  for (const auto& t : types) ptrs.push_back(&t);
+  const Wall* die = nullptr;
+  const Wall* floor = nullptr;
+  for (const auto& w : s.walls) {
+    if (w.name == bed.die) die = &w;
+    if (w.name == bed.floor) floor = &w;
+  }
+  PlacementSpec ps;
+  ps.die_radius = die->radius;
+  ps.axis_x = die->point.x;
+  ps.axis_y = die->point.y;
+  ps.floor_z = floor->point.z;
+  ps.counts = bed.counts;
+  ps.random_orientation = bed.random_orientation;
+  ps.candidates = bed.candidates;
+  ps.clearance = bed.clearance;
+  ps.seed = bed.seed;
+  std::vector<double> density;
+  for (const auto& m : spec.materials) density.push_back(m.density);
+  const PlacementReport rep = place_granules(ptrs, ps, density, spec.bond_file_material, s.p, s.bonds);
+  b.granules = rep.granules;
+  std::ostringstream o;
+  o << std::setprecision(4) << "granule bed  " << rep.granules.size() << " granules placed in the die (diameter "
+    << 2 * ps.die_radius * 1e3 << " mm) in " << rep.seconds << " s, "
+    << (ps.random_orientation ? "random orientations" : "as generated") << "; bed top " << (rep.bed_top - ps.floor_z) * 1e3
+    << " mm above the floor, bounding-sphere packing fraction " << rep.bounding_packing << "\n";
+  b.info.push_back(o.str());
+}
+
+}  // namespace
 
 BuiltScene build_scene(const SceneSpec& spec, std::unique_ptr<SceneController> controller) {
   BuiltScene b;
@@ -98,35 +194,16 @@ BuiltScene build_scene(const SceneSpec& spec, std::unique_ptr<SceneController> c
     for (const auto& ins : spec.insertions) insert_random(ins, s.p);
     std::vector<long> ids;
     if (spec.granule) {
-      const GranuleSource& g = *spec.granule;
+      // One granule, as generated (or as saved), centred where the scene says.
+      const GranuleTemplate t = make_granule_type(*spec.granule, spec, b.info);
       const std::size_t first = s.p.size();
-      if (g.generate) {
-        const GranuleReport rep = pack_granule(*g.generate, s.p);
-        b.info.push_back(packing_report(rep, spec.materials));
-        if (spec.bond_generate) {
-          BondSpec bs = *spec.bond_generate;
-          bs.first = first;
-          bs.material = spec.bond_file_material;
-          b.info.push_back(bond_report(generate_bonds(s.p, bs, s.bonds)));
-        }
-      } else {
-        const GranuleTemplate t = load_granule_template(g.template_file);
-        for (std::size_t k = 0; k < t.r.size(); ++k) {
-          const std::string& name = t.material_names.at(t.material[k]);
-          int mi = -1;
-          for (std::size_t q = 0; q < spec.materials.size(); ++q)
-            if (spec.materials[q].name == name) mi = int(q);
-          if (mi < 0) throw std::runtime_error(g.template_file + ": the template's material \"" + name + "\" is not in /materials");
-          s.p.add(t.x[k], t.r[k], spec.materials[mi].density, mi);
-        }
-        for (std::size_t k = 0; k < t.bonds.size(); ++k)
-          s.bonds.add(int(first) + t.bonds.i[k], int(first) + t.bonds.j[k], t.bonds.diameter[k], t.bonds.length0[k],
-                      spec.bond_file_material);
-        b.info.push_back("granule      " + std::to_string(t.r.size()) + " particles and " + std::to_string(t.bonds.size()) +
-                         " bonds from " + g.template_file + "\n");
-      }
-      for (std::size_t k = first; k < s.p.size(); ++k) s.p.x[k] += g.center;
+      for (std::size_t k = 0; k < t.r.size(); ++k)
+        s.p.add(t.x[k] + spec.granule->center, t.r[k], spec.materials[t.material[k]].density, t.material[k]);
+      for (std::size_t k = 0; k < t.bonds.size(); ++k)
+        s.bonds.add(int(first) + t.bonds.i[k], int(first) + t.bonds.j[k], t.bonds.diameter[k], t.bonds.length0[k],
+                    spec.bond_file_material);
     }
+    if (spec.granule_bed) place_granule_bed(*spec.granule_bed, spec, s, b);
     if (!spec.particle_file.empty())
       read_particle_csv(spec.particle_file, spec.materials[spec.particle_file_material].density, spec.particle_file_material,
                         s.p, &ids);
@@ -171,7 +248,7 @@ BuiltScene build_scene(const SceneSpec& spec, std::unique_ptr<SceneController> c
   return b;
 }
 
-void describe(const SceneSpec& spec, const BuiltScene& b, std::ostream& out, double est) {
+void describe(const SceneSpec& spec, const BuiltScene& b, std::ostream& out, const CostModel& est) {
   const System& s = b.sys;
   out << "scene        " << spec.file << " (" << spec.type << ")\n";
   if (!spec.description.empty()) out << "             " << spec.description << "\n";
@@ -196,9 +273,10 @@ void describe(const SceneSpec& spec, const BuiltScene& b, std::ostream& out, dou
   const double steps = T / b.ts.chosen;
   out << "duration     about " << T << " s simulated, " << std::setprecision(3) << steps << " steps\n";
   out << "skin         " << s.search.skin << " m\n";
-  const double secs = steps * double(s.p.size()) / est;
+  const double secs = steps * (double(s.p.size()) / est.particle_steps_per_s + double(s.bonds.size()) / est.bond_updates_per_s);
   out << "estimate     about " << hms(secs) << " on " << omp_get_max_threads() << " threads (cost model: "
-      << est << " particle-steps/s)\n";
+      << est.particle_steps_per_s << " particle-steps/s" << (s.bonds.size() > 0 ? ", " : "")
+      << (s.bonds.size() > 0 ? std::to_string(long(est.bond_updates_per_s)) + " bond-updates/s" : "") << ")\n";
   for (const auto& w : b.warnings) out << w << "\n";
 }
 

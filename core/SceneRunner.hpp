@@ -10,8 +10,17 @@
 #include "core/SceneController.hpp"
 #include "core/SceneSpec.hpp"
 #include "core/TimeStep.hpp"
+#include "generators/GranulePlacement.hpp"
+#include "generators/GranuleTemplate.hpp"
 
 namespace gp {
+
+// A rough cost model for this machine, from the benchmark: time per step = particles / rate +
+// bonds / rate.
+struct CostModel {
+  double particle_steps_per_s = 0, bond_updates_per_s = 0;
+};
+CostModel estimated_cost(int threads);
 
 struct BuiltScene {
   System sys;
@@ -21,14 +30,19 @@ struct BuiltScene {
   TimeStepReport ts;
   std::vector<std::string> warnings;
   std::vector<std::string> info;  // generator reports (packing, bonds), printed by check and run
+  std::vector<PlacedGranule> granules;  // a granule bed: where each granule went
 };
+
+// One granule type: generated (packing, then bonds if the scene generates them) or loaded from a
+// template, centred on the origin, with scene material indices. Reports go to `info`.
+GranuleTemplate make_granule_type(const GranuleSource& g, const SceneSpec& spec, std::vector<std::string>& info);
 
 // Throws SceneError for input problems found only now (particle file, region too small, time step
 // over the limit without "allow_large_time_step").
 BuiltScene build_scene(const SceneSpec& spec, std::unique_ptr<SceneController> controller);
 
 // Human-readable description of what a run will be (granupress check).
-void describe(const SceneSpec& spec, const BuiltScene& b, std::ostream& out, double est_steps_per_s);
+void describe(const SceneSpec& spec, const BuiltScene& b, std::ostream& out, const CostModel& est);
 
 struct RunOptions {
   std::string out_dir = "out";
@@ -43,7 +57,5 @@ struct RunOutcome {
 
 RunOutcome run_scene(const SceneSpec& spec, BuiltScene& b, const RunOptions& opt, std::ostream& log);
 
-// A rough cost model for this machine (particle-steps per second per thread), from the benchmark.
-double estimated_particle_steps_per_s(int threads);
 
 }  // namespace gp

@@ -1,5 +1,6 @@
 // SceneSpec: everything a scene file says, after validation, in SI units. Plain data.
 #pragma once
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -18,12 +19,15 @@ struct DiePressingSpec {
   double settle_max_time = 0.5;   // [s]
   double settle_min_time = 0.02;  // [s]
   double settle_speed = 0.005;    // settled when the fastest particle is slower than this [m/s]
+  double settle_gravity_factor = 1;  // gravity x this while settling (small, stiff beds settle in
+                                     // microseconds instead of milliseconds); back to 1 for pressing
   double punch_speed = 0.1;       // [m/s]
   double target_strain = 0;       // stop pressing at this strain (0: unused)
   double target_stress = 0;       // or at this punch stress [Pa] (0: unused)
   double hold_time = 0;           // [s]
   bool withdraw = true;
   double withdraw_speed = 0;      // [m/s], default = punch_speed
+  bool park_punch_above_bed = false;  // generated bed: lift the punch above it at the start
 };
 
 // One granule: generated (packing + bonds) or loaded from a template, placed at `center`.
@@ -31,6 +35,18 @@ struct GranuleSource {
   std::optional<GranuleSpec> generate;
   std::string template_file;
   Vec3 center;
+};
+
+// A bed of granules in the die: copies of one or more granule types (generated or templates),
+// placed without overlap in random orientations (generators/GranulePlacement.hpp).
+struct GranuleBedSpec {
+  std::vector<GranuleSource> types;  // `center` unused
+  std::vector<int> counts;           // copies of each type
+  std::string die, floor;            // wall names
+  bool random_orientation = true;
+  int candidates = 24;
+  double clearance = 0.01;
+  std::uint64_t seed = 1;
 };
 
 struct CrushSpec {
@@ -55,6 +71,7 @@ struct SceneSpec {
   std::string particle_file;
   int particle_file_material = 0;
   std::optional<GranuleSource> granule;
+  std::optional<GranuleBedSpec> granule_bed;
 
   std::vector<Wall> walls;
 

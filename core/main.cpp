@@ -64,11 +64,11 @@ int main(int argc, char** argv) {
       const gp::SceneSpec spec = gp::read_scene(scene);
       gp::BuiltScene b = gp::build_scene(spec, gp::make_scene_controller(spec));
       if (*check) {
-        gp::describe(spec, b, std::cout, gp::estimated_particle_steps_per_s(omp_get_max_threads()));
+        gp::describe(spec, b, std::cout, gp::estimated_cost(omp_get_max_threads()));
         std::cout << "ok: the scene is valid\n";
         return kOk;
       }
-      gp::describe(spec, b, std::cout, gp::estimated_particle_steps_per_s(omp_get_max_threads()));
+      gp::describe(spec, b, std::cout, gp::estimated_cost(omp_get_max_threads()));
       gp::RunOptions opt;
       opt.out_dir = out;
       opt.quiet = quiet;
@@ -79,25 +79,9 @@ int main(int argc, char** argv) {
     if (*gen) {
       const gp::SceneSpec spec = gp::read_scene(scene);
       if (!spec.granule || !spec.granule->generate) throw gp::SceneError(scene + ": /particles: no \"granule\" to generate\n");
-      gp::BuiltScene b = gp::build_scene(spec, gp::make_scene_controller(spec));
-      gp::GranuleTemplate t;
-      std::string report;
-      for (const auto& line : b.info) report += line;
-      std::cout << report;
-      const gp::Vec3 c = spec.granule->center;
-      std::vector<int> slot(b.sys.p.size());
-      for (std::size_t k = 0; k < slot.size(); ++k) slot[b.sys.p.id[k]] = int(k);
-      for (std::size_t q = 0; q < slot.size(); ++q) {
-        t.x.push_back(b.sys.p.x[slot[q]] - c);
-        t.r.push_back(b.sys.p.r[slot[q]]);
-        t.material.push_back(b.sys.p.material[slot[q]]);
-      }
-      const gp::BondList& bl = b.sys.bonds;
-      for (std::size_t k = 0; k < bl.size(); ++k)
-        t.bonds.add(b.sys.p.id[bl.i[k]], b.sys.p.id[bl.j[k]], bl.diameter[k], bl.length0[k], bl.material[k]);
-      for (const auto& m : spec.materials) t.material_names.push_back(m.name);
-      for (const auto& m : spec.bond_materials) t.bond_material_names.push_back(m.name);
-      t.report = report;
+      std::vector<std::string> info;
+      const gp::GranuleTemplate t = gp::make_granule_type(*spec.granule, spec, info);
+      std::cout << t.report;
       gp::save_granule_template(granule_out, t);
       std::cout << "granule template written to " << granule_out << " (" << t.r.size() << " particles, " << t.bonds.size()
                 << " bonds)\n";

@@ -26,6 +26,8 @@ std::vector<std::string> DiePressingScene::columns() const {
 }
 
 void DiePressingScene::start(System& s) {
+  gravity_ = s.gravity;
+  s.gravity = gravity_ * d_.settle_gravity_factor;
   die_ = find_wall(s, d_.die);
   punch_ = find_wall(s, d_.punch);
   floor_ = find_wall(s, d_.floor);
@@ -35,6 +37,14 @@ void DiePressingScene::start(System& s) {
   for (std::size_t i = 0; i < s.p.size(); ++i) {
     top = std::max(top, s.p.x[i].z + s.p.r[i]);
     solid_volume_ += 4.0 / 3.0 * kPi * std::pow(s.p.r[i], 3);
+  }
+  if (d_.park_punch_above_bed && s.walls[punch_].point.z < top) {
+    // A generated bed: its height is known only now. Park the punch one largest diameter above it.
+    double rmax = 0;
+    for (double r : s.p.r) rmax = std::max(rmax, r);
+    s.walls[punch_].point.z = top + 2 * rmax;
+    s.walls[punch_].initial_point = s.walls[punch_].point;
+    s.walls[punch_].motion.stage_start = s.walls[punch_].point;
   }
   if (s.walls[punch_].point.z < top)
     throw SceneError("die_pressing: the punch \"" + d_.punch + "\" starts at z = " + std::to_string(s.walls[punch_].point.z) +
@@ -72,6 +82,7 @@ void DiePressingScene::begin_pressing(System& s) {
   double top = -1e300;
   for (std::size_t i = 0; i < s.p.size(); ++i) top = std::max(top, s.p.x[i].z + s.p.r[i]);
   settle_time_ = s.time;
+  s.gravity = gravity_;
   h0_ = top - floor_z_;
   z0_ = top;
   Wall& punch = s.walls[punch_];
@@ -117,10 +128,13 @@ void DiePressingScene::begin_pressing(System& s) {
 bool DiePressingScene::after_step(System& s) {
   switch (phase_) {
     case Phase::Settle: {
-      if (s.time < d_.settle_min_time || s.step % 20 != 0) return false;
+      if (d_.settle_max_time > 0 && (s.time < d_.settle_min_time || s.step % 20 != 0)) return false;
       double vmax2 = 0;
       for (const auto& v : s.p.v) vmax2 = std::max(vmax2, norm2(v));
-      if (vmax2 < d_.settle_speed * d_.settle_speed || s.time >= d_.settle_max_time) begin_pressing(s);
+      if (vmax2 < d_.settle_speed * d_.settle_speed || s.time >= d_.settle_max_time) {
+        settle_vmax_ = std::sqrt(vmax2);
+        begin_pressing(s);
+      }
       return false;
     }
     case Phase::Press:
@@ -154,10 +168,13 @@ std::string DiePressingScene::phase() const {
 double DiePressingScene::expected_duration() const { return est_total_; }
 
 double DiePressingScene::expected_impact_speed(const System& s) const {
-  // Free fall from the top of the particles to the floor, or the punch speed, whichever is larger.
-  double top = -1e300, g = norm(s.gravity);
-  for (std::size_t i = 0; i < s.p.size(); ++i) top = std::max(top, s.p.x[i].z);
-  const double fall = std::sqrt(2 * g * std::max(top - floor_z_, 0.0));
+  // Free fall from the top of the particles to the floor (settling gravity), or the punch speed,
+  // whichever is larger. A placed granule bed already rests on itself: its particles fall at most
+  // about two primary diameters.
+  double top = -1e300, rmax = 0, g = norm(s.gravity);
+  for (std::size_t i = 0; i < s.p.size(); ++i) top = std::max(top, s.p.x[i].z), rmax = std::max(rmax, s.p.r[i]);
+  const double height = d_.park_punch_above_bed ? std::min(4 * rmax, top - floor_z_) : top - floor_z_;
+  const double fall = std::sqrt(2 * g * std::max(height, 0.0));
   return std::max({fall, d_.punch_speed, 0.01});
 }
 
@@ -172,9 +189,16 @@ void DiePressingScene::summary(const System& s, std::map<std::string, double>& v
   v["packing_fraction_at_max_stress"] = packing_max;
   v["final_strain"] = strain(s);
   v["final_stress_Pa"] = stress(s);
+  v["settle_fastest_particle_m_s"] = settle_vmax_;
   out << std::setprecision(4);
-  out << "  bed height at the start of pressing " << h0_ * 1e3 << " mm (settled after " << settle_time_ << " s), packing fraction "
-      << packing0 << "\n";
+  out << "  bed height at the start of pressing " << h0_ * 1e3 << " mm, packing fraction " << packing0 << "\n";
+  if (d_.settle_max_time == 0)
+    out << "  no settling phase: pressed as placed\n";
+  else if (settle_vmax_ < d_.settle_speed)
+    out << "  settled after " << settle_time_ << " s (fastest particle " << settle_vmax_ << " m/s)\n";
+  else
+    out << "  warning: NOT settled after " << settle_time_ << " s: the fastest particle moved at " << settle_vmax_
+        << " m/s (> " << d_.settle_speed << " m/s, /die_pressing/settle/speed_m_s) when pressing began; give more max_time_s\n";
   out << "  peak punch stress " << max_stress_ / 1e3 << " kPa at strain " << strain_at_max_ << " (packing fraction " << packing_max
       << ")\n";
   out << "  final strain " << strain(s) << ", final stress " << stress(s) / 1e3 << " kPa\n";

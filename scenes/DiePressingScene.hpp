@@ -30,10 +30,11 @@ class DiePressingScene final : public SceneController {
   void begin_pressing(System& s);
   enum class Phase { Settle, Press, Hold, Withdraw, Done };
   DiePressingSpec d_;
+  Vec3 gravity_;
   Phase phase_ = Phase::Settle;
   int die_ = -1, punch_ = -1, floor_ = -1;
   double area_ = 0, h0_ = 0, z0_ = 0, floor_z_ = 0, t_press_ = 0, est_total_ = 0;
-  double max_stress_ = 0, strain_at_max_ = 0, settle_time_ = 0, solid_volume_ = 0;
+  double max_stress_ = 0, strain_at_max_ = 0, settle_time_ = 0, solid_volume_ = 0, settle_vmax_ = 0;
 };
 
 }  // namespace gp

@@ -9,6 +9,7 @@
 #include "core/JsonReader.hpp"
 #include "core/SceneRunner.hpp"
 #include "core/SceneSpec.hpp"
+#include "generators/GranuleTemplate.hpp"
 #include "scenes/SceneTypes.hpp"
 
 using namespace gp;
@@ -116,4 +117,71 @@ TEST_CASE("The command line exits with code 2 on a bad scene and 0 on check of a
   CHECK(WEXITSTATUS(rc) == 0);
   rc = std::system((std::string(bin) + " check /nonexistent.json > " + out + " 2>&1").c_str());
   CHECK(WEXITSTATUS(rc) == 2);
+}
+
+namespace {
+
+// A die-pressing scene whose bed is `copies` porcelain granules (from the shipped crush scene's
+// granule, coarse-grained to about 200 particles) in a 1.2 mm die.
+json granule_bed_scene(int copies) {
+  std::ifstream in("scenes/granule/crush.json");
+  REQUIRE(in);
+  json c = json::parse(in);
+  json g = c["particles"]["granule"];
+  g["target_count"] = 200;
+  json s = c;
+  s["scene"] = "die_pressing";
+  s.erase("crush");
+  s["particles"] = {{"granule_bed", {{"types", {{{"granule", g}, {"count", copies}}}}, {"seed", 2}}}};
+  s["walls"] = json::parse(R"([
+    {"name": "die", "type": "cylinder", "material": "steel", "point_m": [0, 0, 0], "axis": [0, 0, 1], "radius_m": 0.6e-3},
+    {"name": "floor", "type": "plane", "material": "steel", "point_m": [0, 0, 0], "normal": [0, 0, 1]},
+    {"name": "punch", "type": "disc", "material": "steel", "point_m": [0, 0, 0], "normal": [0, 0, -1], "radius_m": 0.6e-3}])");
+  s["die_pressing"] = json::parse(R"({"die_wall": "die", "punch_wall": "punch", "floor_wall": "floor",
+    "settle": {"max_time_s": 0}, "punch_speed_m_s": 0.2, "target_strain": 0.3})");
+  return s;
+}
+
+}  // namespace
+
+TEST_CASE("A granule bed is placed in the die and the punch parked above it", "[scene][granule_bed]") {
+  const json j = granule_bed_scene(4);
+  const SceneSpec spec = read_scene_text(j.dump(), "bed.json");
+  BuiltScene b = build_scene(spec, make_scene_controller(spec));
+  REQUIRE(b.granules.size() == 4);
+  const std::size_t per = b.granules[0].count;
+  CHECK(b.sys.p.size() == 4 * per);
+  CHECK(b.sys.bonds.size() % 4 == 0);
+  double top = -1e300;
+  for (std::size_t i = 0; i < b.sys.p.size(); ++i) top = std::max(top, b.sys.p.x[i].z + b.sys.p.r[i]);
+  for (const auto& w : b.sys.walls)
+    if (w.name == "punch") CHECK(w.point.z > top);
+
+  // The same granule from a template gives the same bed.
+  std::vector<std::string> info;
+  const GranuleTemplate t = make_granule_type(spec.granule_bed->types[0], spec, info);
+  const std::string path = (std::filesystem::temp_directory_path() / "gp_bed_template.h5").string();
+  save_granule_template(path, t);
+  json k = j;
+  k["particles"]["granule_bed"]["types"][0] = {{"template", path}, {"count", 4}};
+  k["bonds"].erase("generate");
+  const SceneSpec spec2 = read_scene_text(k.dump(), "bed2.json");
+  BuiltScene b2 = build_scene(spec2, make_scene_controller(spec2));
+  REQUIRE(b2.sys.p.size() == b.sys.p.size());
+  REQUIRE(b2.sys.bonds.size() == b.sys.bonds.size());
+  for (std::size_t i = 0; i < b.sys.p.size(); ++i) CHECK(norm2(b2.sys.p.x[i] - b.sys.p.x[i]) == 0.0);
+}
+
+TEST_CASE("A granule bed with a wrong die wall or an oversized granule is refused", "[scene][granule_bed]") {
+  json j = granule_bed_scene(2);
+  j["particles"]["granule_bed"]["die_wall"] = "dye";
+  CHECK_THAT(problems(j), Catch::Contains("bad.json: /particles/granule_bed/die_wall: found \"dye\", which is not a wall"));
+  j["particles"]["granule_bed"]["die_wall"] = "floor";
+  CHECK_THAT(problems(j), Catch::Contains("\"floor\" must be a \"cylinder\" wall"));
+  j = granule_bed_scene(2);
+  j["walls"][0]["radius_m"] = 0.2e-3;
+  CHECK_THAT(problems(j), Catch::Contains("does not fit in the die"));
+  j = granule_bed_scene(2);
+  j["particles"]["granule_bed"]["types"][0]["count"] = 0;
+  CHECK_THAT(problems(j), Catch::Contains("/particles/granule_bed/types/0/count"));
 }

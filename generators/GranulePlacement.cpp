@@ -1,0 +1,115 @@
+#include "generators/GranulePlacement.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <random>
+#include <stdexcept>
+#include <string>
+
+namespace gp {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+struct Rng {
+  std::mt19937_64 g;
+  explicit Rng(std::uint64_t s) : g(s) {}
+  double uniform() { return double(g() >> 11) * (1.0 / 9007199254740992.0); }
+};
+
+// Uniformly distributed rotation (Shoemake, "Uniform random rotations", Graphics Gems III, 1992):
+// the unit quaternion from three uniform numbers, turned into a matrix.
+struct Matrix3 {
+  double m[3][3];
+  Vec3 operator()(const Vec3& v) const {
+    return {m[0][0] * v.x + m[0][1] * v.y + m[0][2] * v.z, m[1][0] * v.x + m[1][1] * v.y + m[1][2] * v.z,
+            m[2][0] * v.x + m[2][1] * v.y + m[2][2] * v.z};
+  }
+};
+
+Matrix3 random_rotation(Rng& rng) {
+  const double u1 = rng.uniform(), u2 = rng.uniform(), u3 = rng.uniform();
+  const double a = std::sqrt(1 - u1), b = std::sqrt(u1);
+  const double x = a * std::sin(2 * kPi * u2), y = a * std::cos(2 * kPi * u2);
+  const double z = b * std::sin(2 * kPi * u3), w = b * std::cos(2 * kPi * u3);
+  return {{{1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)},
+           {2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)},
+           {2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)}}};
+}
+
+}  // namespace
+
+double bounding_radius(const GranuleTemplate& t) {
+  double R = 0;
+  for (std::size_t k = 0; k < t.r.size(); ++k) R = std::max(R, norm(t.x[k]) + t.r[k]);
+  return R;
+}
+
+PlacementReport place_granules(const std::vector<const GranuleTemplate*>& types, const PlacementSpec& spec,
+                               const std::vector<double>& density, int bond_material,
+                               Particles& p, BondList& bonds) {
+  const auto t0 = std::chrono::steady_clock::now();
+  Rng rng(spec.seed);
+  std::vector<double> R(types.size());
+  std::vector<int> order;
+  for (std::size_t t = 0; t < types.size(); ++t) {
+    R[t] = bounding_radius(*types[t]) * (1 + spec.clearance);
+    if (R[t] >= spec.die_radius)
+      throw std::runtime_error("granule type " + std::to_string(t + 1) + " (bounding diameter " + std::to_string(2 * R[t]) +
+                               " m) does not fit in the die (diameter " + std::to_string(2 * spec.die_radius) + " m)");
+    for (int c = 0; c < spec.counts.at(t); ++c) order.push_back(int(t));
+  }
+  // Fisher-Yates with our own generator (std::shuffle's use of the engine is not specified).
+  for (std::size_t k = order.size(); k > 1; --k) std::swap(order[k - 1], order[std::size_t(rng.uniform() * double(k))]);
+
+  PlacementReport rep;
+  std::vector<Vec3> centers;
+  std::vector<double> radii;
+  double bounding_volume = 0, bounding_top = spec.floor_z;
+  for (int t : order) {
+    const double Rt = R[t], reach = spec.die_radius - Rt;
+    Vec3 best{0, 0, 1e300};
+    for (int c = 0; c < std::max(spec.candidates, 1); ++c) {
+      // Uniform over the disc the centre may reach.
+      const double rr = reach * std::sqrt(rng.uniform()), phi = 2 * kPi * rng.uniform();
+      const double x = spec.axis_x + rr * std::cos(phi), y = spec.axis_y + rr * std::sin(phi);
+      double z = spec.floor_z + Rt;  // resting on the floor
+      for (std::size_t q = 0; q < centers.size(); ++q) {
+        const double dx = x - centers[q].x, dy = y - centers[q].y, s = Rt + radii[q];
+        const double h2 = dx * dx + dy * dy;
+        if (h2 < s * s) z = std::max(z, centers[q].z + std::sqrt(s * s - h2));
+      }
+      if (z < best.z) best = {x, y, z};
+    }
+    centers.push_back(best);
+    radii.push_back(Rt);
+    bounding_volume += 4.0 / 3.0 * kPi * Rt * Rt * Rt;
+    bounding_top = std::max(bounding_top, best.z + Rt);
+
+    const GranuleTemplate& g = *types[t];
+    const Matrix3 rot = spec.random_orientation ? random_rotation(rng) : Matrix3{{{1, 0, 0}, {0, 1, 0}, {0, 0, 1}}};
+    PlacedGranule pg;
+    pg.type = t;
+    pg.center = best;
+    pg.bounding_radius = Rt;
+    pg.first = p.size();
+    pg.count = g.r.size();
+    for (std::size_t k = 0; k < g.r.size(); ++k) {
+      const Vec3 x = best + rot(g.x[k]);
+      p.add(x, g.r[k], density.at(g.material[k]), g.material[k]);
+      rep.bed_top = std::max(rep.bed_top, x.z + g.r[k]);
+    }
+    for (std::size_t k = 0; k < g.bonds.size(); ++k)
+      bonds.add(int(pg.first) + g.bonds.i[k], int(pg.first) + g.bonds.j[k], g.bonds.diameter[k], g.bonds.length0[k],
+                bond_material);
+    rep.granules.push_back(pg);
+  }
+  const double area = kPi * spec.die_radius * spec.die_radius;
+  rep.bounding_packing = bounding_top > spec.floor_z ? bounding_volume / (area * (bounding_top - spec.floor_z)) : 0;
+  rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return rep;
+}
+
+}  // namespace gp
