@@ -419,6 +419,9 @@ RunOutcome run_scene(const SceneSpec& spec, BuiltScene& b, const RunOptions& opt
   std::ostringstream sum;
   c.summary(s, values, sum);
   res.summary(values);
+  outcome.summary = values;
+  outcome.columns = res.columns();
+  outcome.rows = res.rows();
   log << "\nsummary\n" << sum.str();
   log << "  " << s.p.size() << " particles, " << s.step << " steps of " << s.dt << " s, " << s.search.rebuilds
       << " neighbour rebuilds, run time " << hms(outcome.wall_seconds) << " (" << std::setprecision(4) << outcome.wall_seconds

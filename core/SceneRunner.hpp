@@ -1,7 +1,9 @@
 // SceneRunner: builds a System from a SceneSpec, checks the time step, and runs the scene with
 // progress lines, a stability monitor, and output. Exit codes: 0 success, 2 bad input, 3 unstable.
 #pragma once
+#include <map>
 #include <memory>
+#include <vector>
 #include <ostream>
 #include <string>
 
@@ -53,6 +55,9 @@ struct RunOutcome {
   int exit_code = 0;
   std::string diagnosis;
   double wall_seconds = 0;
+  std::map<std::string, double> summary;  // what went into /summary
+  std::vector<std::string> columns;       // the series (as in /series)
+  std::vector<std::vector<double>> rows;
 };
 
 RunOutcome run_scene(const SceneSpec& spec, BuiltScene& b, const RunOptions& opt, std::ostream& log);
