@@ -182,6 +182,28 @@ std::vector<double> JsonObject::numbers(const std::string& key, std::size_t coun
   return out;
 }
 
+std::vector<double> JsonObject::number_array(const std::string& key, std::size_t min_count) {
+  std::vector<double> out;
+  const json* v = get(key);
+  const std::string what = "an array of at least " + std::to_string(min_count) + " finite numbers";
+  if (!v) {
+    if (j_) d_->error(sub(key), "missing required key; allowed: " + what);
+    return out;
+  }
+  if (!v->is_array() || v->size() < min_count) {
+    d_->error(sub(key), "found " + type_name(*v) + " " + show(*v) + ", allowed: " + what);
+    return out;
+  }
+  for (std::size_t i = 0; i < v->size(); ++i) {
+    if (!(*v)[i].is_number() || !std::isfinite((*v)[i].get<double>())) {
+      d_->error(sub(key) + "/" + std::to_string(i), "found " + show((*v)[i]) + ", allowed: a finite number");
+      continue;
+    }
+    out.push_back((*v)[i].get<double>());
+  }
+  return out;
+}
+
 Vec3 JsonObject::vec3(const std::string& key, std::optional<Vec3> def, bool unit_vector) {
   if (def && !has(key)) {
     known_.push_back(key);

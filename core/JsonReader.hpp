@@ -52,6 +52,9 @@ class JsonObject {
                      std::optional<std::string> def = std::nullopt);
   Vec3 vec3(const std::string& key, std::optional<Vec3> def = std::nullopt, bool unit_vector = false);
   std::vector<double> numbers(const std::string& key, std::size_t count);
+  // An array of at least min_count finite numbers.
+  std::vector<double> number_array(const std::string& key, std::size_t min_count);
+  bool is_object(const std::string& key) const { return j_ && j_->contains(key) && (*j_)[key].is_object(); }
   std::optional<JsonObject> object(const std::string& key, bool required = false);
   // Array of objects; an empty optional when absent (or an error when required).
   std::vector<JsonObject> objects(const std::string& key, bool required = false, std::size_t min_count = 0);

@@ -1,10 +1,13 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <iomanip>
 #include <sstream>
+#include <tuple>
 
 #include "core/JsonReader.hpp"
 #include "core/SceneSpec.hpp"
+#include "models/SwellingBed.hpp"
 
 namespace gp {
 
@@ -33,13 +36,145 @@ int material_index(const std::vector<Material>& mats, const std::string& name, J
   return 0;
 }
 
+std::string num(double v) {
+  std::ostringstream o;
+  o << std::setprecision(6) << v;
+  return o.str();
+}
+
+void read_moisture(JsonObject& root, SceneSpec& s) {
+  auto mo = root.object("moisture");
+  if (!mo) return;
+  MoistureSpec m;
+  m.wet_basis = mo->string("basis", {"wet", "dry"}, "wet") == "wet";
+  const double top = m.wet_basis ? 99.0 : 1e4;
+  m.X = m.to_dry(mo->number("value_percent", 0, top, std::nullopt, false, "%"));
+  m.clamp = mo->boolean("allow_clamping", false);
+  if (auto pg = mo->object("per_granule")) {
+    m.granule_std_percent = pg->number("std_percent", 0, 100, std::nullopt, false, "%");
+    m.granule_min_percent = pg->number("min_percent", 0, top, 0.0, false, "%");
+    m.granule_max_percent = pg->number("max_percent", m.granule_min_percent, top, top, false, "%");
+    m.granule_seed = std::uint64_t(pg->integer("seed", 0, 1L << 62, 1));
+    pg->finish();
+  }
+  mo->finish();
+  s.moisture = m;
+}
+
+MoistureLaw read_law(JsonObject& o) {
+  MoistureLaw law;
+  const std::string kind = o.string("law", {"constant", "steps", "linear", "exponential"});
+  auto range = [&](double lo, double hi) {
+    if (!o.has("range_percent")) return std::pair{lo, hi};
+    const auto r = o.numbers("range_percent", 2);
+    if (!(r[1] > r[0])) o.diag().error(o.path() + "/range_percent", "found [" + num(r[0]) + ", " + num(r[1]) + "]; allowed: [lo, hi] with hi > lo");
+    return std::pair{r[0], r[1]};
+  };
+  if (kind == "constant") {
+    law.kind = MoistureLaw::Kind::Constant;
+    law.value = o.number("value", -kInf, kInf);
+    std::tie(law.lo, law.hi) = range(0, 100);
+  } else if (kind == "steps") {
+    // Table 4 of the porcelain paper: {"upper_bounds_percent": [5, 10], "values": [v1, v2, v3]}.
+    law.kind = MoistureLaw::Kind::Steps;
+    law.bounds = o.number_array("upper_bounds_percent", 1);
+    law.y = o.number_array("values", 2);
+    std::tie(law.lo, law.hi) = range(0, 100);
+    if (!law.y.empty() && law.y.size() != law.bounds.size() + 1)
+      o.diag().error(o.path() + "/values", "found " + std::to_string(law.y.size()) + " values for " + std::to_string(law.bounds.size()) +
+                                               " bounds; allowed: one value more than bounds");
+    for (std::size_t k = 1; k < law.bounds.size(); ++k)
+      if (!(law.bounds[k] > law.bounds[k - 1])) o.diag().error(o.path() + "/upper_bounds_percent", "the bounds must increase");
+  } else if (kind == "linear") {
+    law.kind = MoistureLaw::Kind::Linear;
+    law.x = o.number_array("w_percent", 1);
+    law.y = o.number_array("values", 1);
+    if (law.x.size() != law.y.size())
+      o.diag().error(o.path() + "/values", "found " + std::to_string(law.y.size()) + " values for " + std::to_string(law.x.size()) +
+                                               " moistures; allowed: one value per entry of w_percent");
+    for (std::size_t k = 1; k < law.x.size(); ++k)
+      if (!(law.x[k] > law.x[k - 1])) o.diag().error(o.path() + "/w_percent", "the moistures must increase");
+    if (!law.x.empty()) law.lo = law.x.front(), law.hi = law.x.back();
+  } else {
+    law.kind = MoistureLaw::Kind::Exponential;  // y = a exp(b w), w in %
+    law.a = o.number("a", -kInf, kInf);
+    law.b = o.number("b", -kInf, kInf);
+    std::tie(law.lo, law.hi) = range(0, 100);
+  }
+  if (law.y.empty() && (law.kind == MoistureLaw::Kind::Steps || law.kind == MoistureLaw::Kind::Linear)) law.y = {0.0};
+  if (law.kind == MoistureLaw::Kind::Steps && law.y.size() != law.bounds.size() + 1) law.y.resize(law.bounds.size() + 1, 0.0);
+  o.finish();
+  return law;
+}
+
+// A parameter that is a number, or a moisture law ({"law": ...}) evaluated at the scene's moisture.
+double parameter(JsonObject& o, const std::string& key, double lo, double hi, std::optional<double> def, bool lo_open,
+                 const std::string& unit, SceneSpec& s, MoistureParameter::Target target, int a, int b = 0) {
+  if (!o.is_object(key)) return o.number(key, lo, hi, def, lo_open, unit);
+  const std::string path = o.path() + "/" + key;
+  auto lo_obj = o.object(key);
+  const MoistureLaw law = read_law(*lo_obj);
+  const double fallback = def.value_or(lo_open ? lo + 1 : lo);
+  if (!o.diag().errors.empty()) return fallback;
+  const double vmin = law.min_value(), vmax = law.max_value();
+  if (vmin < lo || (lo_open && vmin <= lo) || vmax > hi) {
+    o.diag().error(path, "the law's values run from " + num(vmin) + " to " + num(vmax) + "; allowed: " + (lo_open ? "> " : ">= ") +
+                             num(lo) + (std::isfinite(hi) ? " and <= " + num(hi) : "") + (unit.empty() ? "" : " [" + unit + "]"));
+    return fallback;
+  }
+  if (!s.moisture) {
+    o.diag().error(path, "a moisture law needs the scene's moisture: add \"moisture\": {\"value_percent\": ...}");
+    return fallback;
+  }
+  const double w = s.moisture->law_percent(s.moisture->X);
+  double v = fallback;
+  try {
+    v = law(w, s.moisture->clamp);
+  } catch (const std::out_of_range& e) {
+    o.diag().error(path, std::string(e.what()) + "; allowed: a moisture inside the range, or \"allow_clamping\": true in /moisture");
+    return fallback;
+  }
+  s.moisture_parameters.push_back({target, a, b, law, path});
+  s.moisture_record.push_back(path + " = " + num(v) + " (w = " + num(w) + " %)");
+  return v;
+}
+
 void read_materials(JsonObject& root, SceneSpec& s) {
   for (JsonObject& m : root.objects("materials", true, 1)) {
     Material mat;
     mat.name = m.string("name");
     mat.density = m.number("density_kg_m3", 0, 1e5, std::nullopt, true, "kg/m^3");
-    mat.young = m.number("young_Pa", 0, 1e13, std::nullopt, true, "Pa");
+    mat.young = parameter(m, "young_Pa", 0, 1e13, std::nullopt, true, "Pa", s, MoistureParameter::Target::Young, int(s.materials.size()));
     mat.poisson = m.number("poisson", -0.99, 0.4999);
+    std::optional<SwellingSpec> sw;
+    if (auto so = m.object("swelling")) {
+      SwellingSpec q;
+      q.coefficient = so->number("coefficient", 0, 10, 1.0);
+      q.water_density = so->number("water_density_kg_m3", 0, 1e5, 1000.0, true, "kg/m^3");
+      q.halving = so->string("modulus_law", {"linear", "halving"}, "linear") == "halving";
+      q.modulus_drop_per_percent = so->number("modulus_drop_per_percent", 0, 1, 0.05);
+      so->finish();
+      if (!s.moisture) m.diag().error(m.path() + "/swelling", "the swelling model needs the scene's moisture: add \"moisture\": {\"value_percent\": ...}");
+      else {
+        const double w = s.moisture->law_percent(s.moisture->X);
+        try {
+          const SwollenGrain g = swell(mat.density, s.moisture->X, w, q.coefficient, q.water_density, q.halving, q.modulus_drop_per_percent);
+          s.moisture_record.push_back(m.path() + "/swelling: radius x " + num(g.radius_factor) + ", density " + num(mat.density) +
+                                      " -> " + num(g.density) + " kg/m^3, moduli x " + num(g.modulus_factor) + " (w = " + num(w) + " %)");
+          mat.density = g.density;
+          mat.young *= g.modulus_factor;
+          s.radius_factor.resize(s.materials.size() + 1, 1.0);
+          s.radius_factor[s.materials.size()] = g.radius_factor;
+          s.modulus_factor.resize(s.materials.size() + 1, 1.0);
+          s.modulus_factor[s.materials.size()] = g.modulus_factor;
+        } catch (const std::domain_error& e) {
+          m.diag().error(m.path() + "/swelling", e.what());
+        }
+      }
+      sw = q;
+    }
+    s.swelling.resize(s.materials.size() + 1);
+    s.swelling[s.materials.size()] = sw;
     m.finish();
     for (const auto& other : s.materials)
       if (other.name == mat.name && !mat.name.empty()) m.diag().error(m.path() + "/name", "material \"" + mat.name + "\" is defined twice");
@@ -56,12 +191,20 @@ void read_interactions(JsonObject& root, SceneSpec& s) {
     const int a = material_index(s.materials, names[0], o, "materials/0");
     const int b = material_index(s.materials, names[1], o, "materials/1");
     Interaction ia;
-    ia.restitution = o.number("restitution", 0, 1, std::nullopt, true);
-    ia.sliding_friction = o.number("sliding_friction", 0, 100, 0.5);
-    ia.rolling_friction = o.number("rolling_friction", 0, 100, 0.0);
+    ia.restitution = parameter(o, "restitution", 0, 1, std::nullopt, true, "", s, MoistureParameter::Target::Restitution, a, b);
+    ia.sliding_friction = parameter(o, "sliding_friction", 0, 100, 0.5, false, "", s, MoistureParameter::Target::SlidingFriction, a, b);
+    ia.rolling_friction = parameter(o, "rolling_friction", 0, 100, 0.0, false, "", s, MoistureParameter::Target::RollingFriction, a, b);
     if (linear) {
       ia.kn = o.number("kn_N_m", 0, kInf, std::nullopt, true, "N/m");
       ia.ks = o.number("ks_N_m", 0, kInf, ia.kn * 0.8, false, "N/m");
+      // Swollen grains are softer: their springs in series, each scaled by its grain's factor.
+      auto f = [&](int m) { return m < int(s.modulus_factor.size()) ? s.modulus_factor[m] : 1.0; };
+      if (f(a) != 1.0 || f(b) != 1.0) {
+        const double k = 2 / (1 / f(a) + 1 / f(b));
+        ia.kn *= k;
+        ia.ks *= k;
+        s.moisture_record.push_back(o.path() + ": kn, ks x " + num(k) + " (swelling)");
+      }
     }
     o.finish();
     if (nm > 0 && s.interactions.has(a, b) && !names[0].empty())
@@ -184,6 +327,14 @@ void read_particles(JsonObject& root, SceneSpec& s) {
   if (!s.materials.empty()) ins.density = s.materials[ins.material].density;
   ins.seed = std::uint64_t(po->integer("seed", 0, 1L << 62, 1));
   if (auto so = po->object("radius_m", true)) ins.size = read_size(*so);
+  if (ins.material < int(s.radius_factor.size()) && s.radius_factor[ins.material] != 1.0) {
+    // Swollen grains: every size of the (dry) distribution grows by the same factor.
+    const double f = s.radius_factor[ins.material];
+    ins.size.a *= f;
+    if (ins.size.kind != SizeDistribution::Kind::LogNormal) ins.size.b *= f;
+    ins.size.min *= f;
+    ins.size.max *= f;
+  }
   if (auto ro = po->object("region", true)) {
     const std::string kind = ro->string("type", {"box", "cylinder"});
     if (kind == "box") {
@@ -299,15 +450,16 @@ void read_bonds(JsonObject& root, SceneSpec& s) {
   for (JsonObject& o : root.objects("bond_materials", false)) {
     BondMaterial m;
     m.name = o.string("name");
-    m.young = o.number("young_Pa", 0, 1e13, std::nullopt, true, "Pa");
+    const int bm = int(s.bond_materials.size());
+    m.young = parameter(o, "young_Pa", 0, 1e13, std::nullopt, true, "Pa", s, MoistureParameter::Target::BondYoung, bm);
     m.poisson = o.number("poisson", -0.99, 0.4999);
     const double never = BondMaterial::kNever;
     m.normal_strength = o.number("normal_strength_Pa", 0, kInf, never, true, "Pa");
     m.shear_strength = o.number("shear_strength_Pa", 0, kInf, never, true, "Pa");
-    m.yield_strength = o.number("yield_strength_Pa", 0, kInf, never, true, "Pa");
+    m.yield_strength = parameter(o, "yield_strength_Pa", 0, kInf, never, true, "Pa", s, MoistureParameter::Target::BondYield, bm);
     m.compression_yield_ratio = o.number("compression_yield_ratio", 0, 1e6, 1.0, true);
-    m.tangential_yield = o.number("tangential_yield_Pa", 0, kInf, never, true, "Pa");
-    m.fracture_strain_tension = o.number("fracture_strain_tension", 0, kInf, never, true);
+    m.tangential_yield = parameter(o, "tangential_yield_Pa", 0, kInf, never, true, "Pa", s, MoistureParameter::Target::BondTangentialYield, bm);
+    m.fracture_strain_tension = parameter(o, "fracture_strain_tension", 0, kInf, never, true, "", s, MoistureParameter::Target::BondFractureTension, bm);
     m.fracture_strain_compression = o.number("fracture_strain_compression", 0, kInf, never, true);
     o.finish();
     s.bond_materials.push_back(m);
@@ -382,6 +534,14 @@ DiePressingSpec read_die_pressing(JsonObject& o, const SceneSpec& s) {
   d.hold_time = o.number("hold_s", 0, kInf, 0.0, false, "s");
   d.withdraw = o.boolean("withdraw", true);
   d.withdraw_speed = o.number("withdraw_speed_m_s", 0, 1e3, d.punch_speed, true, "m/s");
+  if (auto r = o.object("report")) {
+    if (r->has("strains")) d.report_strains = r->number_array("strains", 1);
+    for (std::size_t k = 0; k < d.report_strains.size(); ++k)
+      if (!(d.report_strains[k] > 0 && d.report_strains[k] < 1))
+        r->diag().error(r->path() + "/strains/" + std::to_string(k), "found " + num(d.report_strains[k]) + "; allowed: a strain > 0 and < 1");
+    d.report_stress = r->number("stress_Pa", 0, kInf, d.report_stress, true, "Pa");
+    r->finish();
+  }
   o.finish();
   for (const auto& w : s.walls) {
     if (w.name == d.punch && w.type != Wall::Type::Disc && w.type != Wall::Type::Plane)
@@ -413,6 +573,7 @@ SceneSpec read_scene_text(const std::string& text, const std::string& name) {
   d.throw_if_any();
   s.type = root.string("scene", {"die_pressing", "crush", "generic"});
   s.description = root.string("description", {}, "");
+  read_moisture(root, s);
   read_materials(root, s);
   if (auto cl = root.object("contact_law")) {
     s.contact_model = cl->string("model", {"hertz_mindlin", "linear"}, "hertz_mindlin");
@@ -453,6 +614,10 @@ SceneSpec read_scene_text(const std::string& text, const std::string& name) {
     s.impact_speed = ts->number("expected_impact_speed_m_s", 0, 1e4, 0.0, false, "m/s");
     ts->finish();
   }
+  if (auto ms = root.object("mass_scaling")) {
+    s.mass_scale = ms->number("factor", 1, 1e8, 1.0);
+    ms->finish();
+  }
   if (auto nb = root.object("neighbor")) {
     s.skin = nb->number("skin_m", 0, 1, 0.0, false, "m");
     s.skin_fraction = nb->number("skin_fraction_of_diameter", 0, 10, 0.2, true);
@@ -481,6 +646,11 @@ SceneSpec read_scene_text(const std::string& text, const std::string& name) {
   if (s.type == "die_pressing") {
     if (auto dp = root.object("die_pressing", true)) s.die_pressing = read_die_pressing(*dp, s);
   }
+  for (const GranuleSpec* g : generated_granules(s))
+    for (const auto& c : g->components)
+      if (c.material < int(s.swelling.size()) && s.swelling[c.material])
+        d.error("/materials/" + std::to_string(c.material) + "/swelling",
+                "the swelling model is for loose grains (biomass); granule components cannot swell: give their moisture laws instead");
   if (s.granule_bed) {
     // The bed is placed in the die above the floor: by default the pressing scene's.
     GranuleBedSpec& bed = *s.granule_bed;

@@ -11,6 +11,7 @@
 
 #include "core/Integrator.hpp"
 #include "core/JsonReader.hpp"
+#include "core/MoistureSetup.hpp"
 #include "core/ParticleFile.hpp"
 #include "core/Results.hpp"
 #include "generators/GranulePlacement.hpp"
@@ -204,9 +205,23 @@ BuiltScene build_scene(const SceneSpec& spec, std::unique_ptr<SceneController> c
                     spec.bond_file_material);
     }
     if (spec.granule_bed) place_granule_bed(*spec.granule_bed, spec, s, b);
-    if (!spec.particle_file.empty())
+    if (!spec.particle_file.empty()) {
+      const std::size_t first = s.p.size();
       read_particle_csv(spec.particle_file, spec.materials[spec.particle_file_material].density, spec.particle_file_material,
                         s.p, &ids);
+      const int m = spec.particle_file_material;
+      if (m < int(spec.radius_factor.size()) && spec.radius_factor[m] != 1.0) {
+        // Swollen grains: radii grow, mass follows the swollen density (read_particle_csv used it).
+        Particles q;
+        for (std::size_t k = first; k < s.p.size(); ++k) q.add(s.p.x[k], s.p.r[k] * spec.radius_factor[m], spec.materials[m].density, m);
+        for (std::size_t k = first; k < s.p.size(); ++k) {
+          const std::size_t i = k - first;
+          s.p.r[k] = q.r[i]; s.p.m[k] = q.m[i]; s.p.inv_m[k] = q.inv_m[i]; s.p.inv_inertia[k] = q.inv_inertia[i];
+        }
+        b.warnings.push_back("note: particles of " + spec.particle_file + " swelled by the radius factor " +
+                             std::to_string(spec.radius_factor[m]) + " in place: they may overlap");
+      }
+    }
     if (!spec.bond_file.empty()) {
       try {
         read_bond_csv(spec.bond_file, ids, s.p, spec.bond_file_material, s.bonds);
@@ -220,6 +235,27 @@ BuiltScene build_scene(const SceneSpec& spec, std::unique_ptr<SceneController> c
     d.throw_if_any();
   }
   s.bond_materials = spec.bond_materials;
+  std::vector<double> X_of_particle;
+  if (spec.moisture && spec.granule_bed && spec.moisture->granule_std_percent > 0) {
+    const std::vector<double> w = draw_granule_moisture(*spec.moisture, b.granules.size());
+    for (const auto& line : apply_granule_moisture(spec, b.granules, w, s)) b.info.push_back(line);
+    b.granule_moisture_percent = w;
+    X_of_particle.assign(s.p.size(), 0.0);
+    for (std::size_t g = 0; g < b.granules.size(); ++g)
+      for (std::size_t k = 0; k < b.granules[g].count; ++k) X_of_particle[b.granules[g].first + k] = spec.moisture->to_dry(w[g]);
+  }
+  mass_balance(spec, X_of_particle, s);
+  if (spec.mass_scale != 1) {
+    s.mass_scale = spec.mass_scale;
+    for (std::size_t i = 0; i < s.p.size(); ++i) {
+      s.p.m[i] *= spec.mass_scale;
+      s.p.inv_m[i] /= spec.mass_scale;
+      s.p.inv_inertia[i] /= spec.mass_scale;
+    }
+    b.warnings.push_back("note: mass scaling: particle masses x " + std::to_string(spec.mass_scale) +
+                         " (time step x " + std::to_string(std::sqrt(spec.mass_scale)) +
+                         "); inertia is exaggerated by the same factor: watch the inertial number");
+  }
   if (s.bonds.size() > 0) b.bond_kernel = make_bond_kernel(spec.bond_model);
   ContactLawVariant law;
   make_contact_law(spec.contact_model, spec.rolling_model, law);
@@ -254,6 +290,11 @@ void describe(const SceneSpec& spec, const BuiltScene& b, std::ostream& out, con
   if (!spec.description.empty()) out << "             " << spec.description << "\n";
   out << "particles    " << s.p.size() << "\n";
   for (const auto& line : b.info) out << line;
+  if (spec.moisture) {
+    out << "moisture     " << std::setprecision(4) << spec.moisture->law_percent(spec.moisture->X) << " % ("
+        << (spec.moisture->wet_basis ? "wet" : "dry") << " basis; dry basis X = " << spec.moisture->X << " kg water/kg solid)\n";
+    for (const auto& line : spec.moisture_record) out << "             " << line << "\n";
+  }
   out << "walls        " << s.walls.size() << ":";
   for (const auto& w : s.walls) out << " " << w.name;
   out << "\n";
@@ -418,7 +459,23 @@ RunOutcome run_scene(const SceneSpec& spec, BuiltScene& b, const RunOptions& opt
                                        {"time_step_s", s.dt}, {"neighbor_rebuilds", double(s.search.rebuilds)}};
   std::ostringstream sum;
   c.summary(s, values, sum);
-  res.summary(values);
+  values["mass_scale"] = s.mass_scale;
+  std::map<std::string, std::string> text;
+  if (spec.moisture) {
+    values["moisture_percent"] = spec.moisture->law_percent(spec.moisture->X);
+    values["moisture_dry_basis"] = spec.moisture->X;
+    text["moisture_basis"] = spec.moisture->wet_basis ? "wet" : "dry";
+    std::string rec;
+    for (const auto& line : spec.moisture_record) rec += line + "\n";
+    text["moisture_parameters_used"] = rec;
+    if (!b.granule_moisture_percent.empty()) {
+      std::ostringstream o;
+      o << std::setprecision(6);
+      for (double w : b.granule_moisture_percent) o << w << " ";
+      text["granule_moisture_percent"] = o.str();
+    }
+  }
+  res.summary(values, text);
   outcome.summary = values;
   outcome.columns = res.columns();
   outcome.rows = res.rows();

@@ -33,6 +33,7 @@ struct BuiltScene {
   std::vector<std::string> warnings;
   std::vector<std::string> info;  // generator reports (packing, bonds), printed by check and run
   std::vector<PlacedGranule> granules;  // a granule bed: where each granule went
+  std::vector<double> granule_moisture_percent;  // per granule, when the scene scatters moisture
 };
 
 // One granule type: generated (packing, then bonds if the scene generates them) or loaded from a

@@ -11,6 +11,7 @@
 #include "generators/RandomInsertion.hpp"
 #include "models/BondMaterial.hpp"
 #include "models/Material.hpp"
+#include "models/MoistureLaw.hpp"
 
 namespace gp {
 
@@ -27,6 +28,8 @@ struct DiePressingSpec {
   double hold_time = 0;           // [s]
   bool withdraw = true;
   double withdraw_speed = 0;      // [m/s], default = punch_speed
+  std::vector<double> report_strains{0.15, 0.35, 0.60};  // summary: stress at these strains
+  double report_stress = 25e6;    // summary: density, porosity and strain when the stress first reaches this [Pa]
   bool park_punch_above_bed = false;  // generated bed: lift the punch above it at the start
 };
 
@@ -55,6 +58,38 @@ struct CrushSpec {
   double max_displacement = 0; // stop when the top plate has moved this far [m]
 };
 
+// The scene's moisture content. Inside: dry basis X (kg water / kg dry solid). Laws are indexed by
+// w in percent on the basis the scene declares (`basis`), as the source tables are.
+struct MoistureSpec {
+  double X = 0;               // dry basis [-]
+  bool wet_basis = true;      // the scene's (and its laws') basis: wet (paper's wt.%) or dry
+  bool clamp = false;         // laws clamp w to their range instead of refusing it
+  // Per granule (granule beds): w_percent ~ normal(mean = the scene's, std), truncated to [min, max].
+  double granule_std_percent = 0, granule_min_percent = 0, granule_max_percent = 100;
+  std::uint64_t granule_seed = 1;
+  double law_percent(double x) const { return 100 * (wet_basis ? dry_to_wet(x) : x); }
+  double to_dry(double percent) const { return wet_basis ? wet_to_dry(percent / 100) : percent / 100; }
+};
+
+// A parameter given as a moisture law: where it goes, and the law.
+struct MoistureParameter {
+  enum class Target { Young, Restitution, SlidingFriction, RollingFriction, BondYoung, BondYield, BondTangentialYield,
+                      BondFractureTension };
+  Target target = Target::Young;
+  int a = 0, b = 0;   // material index (a), or interaction pair (a, b), or bond material (a)
+  MoistureLaw law;
+  std::string path;   // JSON path, for messages and the record
+};
+
+// Swelling-bed model (seed 000): moisture is absorbed into the grains; their volume grows linearly
+// with the absorbed water volume, density follows, moduli fall with moisture.
+struct SwellingSpec {
+  double coefficient = 1.0;             // grain volume gained per volume of water absorbed [-]
+  double water_density = 1000;          // [kg/m^3]
+  bool halving = false;                 // moduli: false: E = E0 (1 - k w); true: E = E0 0.5^(w / 10 %)
+  double modulus_drop_per_percent = 0.05;  // k [1/%]: the paper's +10 % moisture -> -50 % moduli
+};
+
 struct SceneSpec {
   std::string file;        // where it came from
   std::string text;        // the scene file as given (provenance)
@@ -62,6 +97,12 @@ struct SceneSpec {
   std::string description;
   std::vector<Material> materials;
   InteractionTable interactions;
+  std::optional<MoistureSpec> moisture;
+  std::vector<MoistureParameter> moisture_parameters;
+  std::vector<std::optional<SwellingSpec>> swelling;  // per material
+  std::vector<double> radius_factor;                  // per material: swelling (1 without)
+  std::vector<double> modulus_factor;                 // per material: swelling (1 without)
+  std::vector<std::string> moisture_record;           // "path = value used" lines
   std::string contact_model = "hertz_mindlin", rolling_model = "none";
   bool clip_attractive = false;
   Vec3 gravity{0, 0, -9.81};
@@ -87,6 +128,8 @@ struct SceneSpec {
   double dt_fraction = 0.2;
   bool allow_large_time_step = false;
   double impact_speed = 0;  // expected largest relative speed [m/s] (0: estimated)
+
+  double mass_scale = 1;     // particle masses x this (time step x its square root)
 
   double skin = 0;           // [m] (0: from skin_fraction)
   double skin_fraction = 0.2;  // of the largest particle diameter

@@ -15,6 +15,7 @@ namespace gp {
 struct System {
   Particles p;
   std::vector<Material> materials;
+  std::vector<int> material_base;  // per-granule material copies: the scene material each copies (empty: none)
   InteractionTable interactions;
   std::vector<Wall> walls;
 
@@ -35,6 +36,15 @@ struct System {
   // Sort particles in space (cell order) at each neighbour rebuild, so that neighbours are near in
   // memory. Scenes switch it on; tests that follow particles by index leave it off.
   bool sort_particles = false;
+
+  // Mass balance of the bed, set up once (outputs: green density wet and dry, porosity).
+  double solid_mass = 0;    // dry solid [kg]
+  double water_mass = 0;    // water held by the particles [kg] (in the particle mass only if they swelled)
+  double solid_volume = 0;  // sum of particle volumes [m^3]
+
+  // Mass scaling: particle masses and inertias are this times the real ones (the stable time step
+  // grows by its square root). Outputs of density use the real masses (solid_mass).
+  double mass_scale = 1;
 
   Vec3 gravity;
   double dt = 0;

@@ -13,7 +13,7 @@ double rayleigh_time_step(const System& s) {
   double t = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < s.p.size(); ++i) {
     const Material& m = s.materials[s.p.material[i]];
-    const double tr = kPi * s.p.r[i] * std::sqrt(m.density / m.shear()) / (0.1631 * m.poisson + 0.8766);
+    const double tr = kPi * s.p.r[i] * std::sqrt(s.mass_scale * m.density / m.shear()) / (0.1631 * m.poisson + 0.8766);
     t = std::min(t, tr);
   }
   return t;

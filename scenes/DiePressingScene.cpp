@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <iomanip>
 #include <stdexcept>
 
@@ -12,6 +13,11 @@ namespace gp {
 
 namespace {
 constexpr double kPi = 3.14159265358979323846;
+std::string fmt_mpa(double pa) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.4g MPa", pa / 1e6);
+  return b;
+}
 int find_wall(const System& s, const std::string& name) {
   for (std::size_t i = 0; i < s.walls.size(); ++i)
     if (s.walls[i].name == name) return int(i);
@@ -22,7 +28,9 @@ int find_wall(const System& s, const std::string& name) {
 std::vector<std::string> DiePressingScene::columns() const {
   return {"time_s",         "phase",           "punch_position_m",       "punch_force_N", "stress_Pa",
           "strain",         "die_wall_force_N", "die_wall_axial_force_N", "floor_force_N", "kinetic_energy_J",
-          "contacts",       "wall_contacts"};
+          "contacts",       "wall_contacts",   "green_density_wet_kg_m3", "green_density_dry_kg_m3", "porosity",
+          "bonds_intact",   "bonds_broken",    "bonds_yielded",           "coordination",  "inertial_number",
+          "kinetic_to_work_ratio"};
 }
 
 void DiePressingScene::start(System& s) {
@@ -51,6 +59,10 @@ void DiePressingScene::start(System& s) {
                      " m, below the top of the particles (" + std::to_string(top) + " m): place it above them\n");
   const Vec3 n = s.walls[punch_].normal;
   if (!(n.z < -0.999)) throw SceneError("die_pressing: the punch normal must point down (0, 0, -1)\n");
+  double dsum = 0, rho = 0;
+  for (std::size_t i = 0; i < s.p.size(); ++i) dsum += 2 * s.p.r[i], rho += s.materials[s.p.material[i]].density;
+  mean_diameter_ = s.p.size() ? dsum / double(s.p.size()) : 0;
+  mean_density_ = s.p.size() ? s.mass_scale * rho / double(s.p.size()) : 0;  // the density the dynamics see
   est_total_ = d_.settle_max_time + 2 * 0.6 * (top - floor_z_) * std::max(d_.target_strain, 0.3) / d_.punch_speed + d_.hold_time;
 }
 
@@ -60,10 +72,29 @@ double DiePressingScene::strain(const System& s) const {
 }
 double DiePressingScene::stress(const System& s) const { return s.walls[punch_].normal_force / area_; }
 
+double DiePressingScene::compact_height(const System& s) const {
+  if (phase_ != Phase::Settle) return s.walls[punch_].point.z - floor_z_;
+  double top = -1e300;
+  for (std::size_t i = 0; i < s.p.size(); ++i) top = std::max(top, s.p.x[i].z + s.p.r[i]);
+  return top - floor_z_;
+}
+
+double DiePressingScene::inertial_number(const System& s) const {
+  // I = strain rate x d sqrt(rho / P) (GDR MiDi 2004): below about 1e-3 the bed is quasi-static.
+  const double P = stress(s), h = s.walls[punch_].point.z - floor_z_;
+  if (phase_ != Phase::Press || P <= 0 || h <= 0) return std::nan("");
+  return d_.punch_speed / h * mean_diameter_ * std::sqrt(mean_density_ / P);
+}
+
 void DiePressingScene::row(const System& s, std::vector<double>& out) const {
   const Wall& die = s.walls[die_];
   int wc = 0;
   for (const auto& w : s.walls) wc += w.contacts;
+  const double V = area_ * compact_height(s);
+  long broken = 0, yielded = 0;
+  for (std::size_t k = 0; k < s.bonds.size(); ++k) broken += s.bonds.broken[k], yielded += s.bonds.yielded[k];
+  const long intact = long(s.bonds.size()) - broken;
+  const double ek = kinetic_energy(s);
   out = {s.time,
          double(int(phase_)),
          s.walls[punch_].point.z,
@@ -73,9 +104,18 @@ void DiePressingScene::row(const System& s, std::vector<double>& out) const {
          die.normal_force,
          dot(die.force, die.normal),
          s.walls[floor_].normal_force,
-         kinetic_energy(s),
+         ek,
          double(s.contacts_pp),
-         double(wc)};
+         double(wc),
+         (s.solid_mass + s.water_mass) / V,
+         s.solid_mass / V,
+         1 - s.solid_volume / V,
+         double(intact),
+         double(broken),
+         double(yielded),
+         s.p.size() > 0 ? 2.0 * double(s.contacts_pp + intact) / double(s.p.size()) : 0.0,
+         inertial_number(s),
+         punch_work_ > 0 ? ek / punch_work_ : std::nan("")};
 }
 
 void DiePressingScene::begin_pressing(System& s) {
@@ -140,8 +180,29 @@ bool DiePressingScene::after_step(System& s) {
     case Phase::Press:
     case Phase::Hold:
     case Phase::Withdraw: {
-      const double st = stress(s);
-      if (phase_ == Phase::Press && st > max_stress_) { max_stress_ = st; strain_at_max_ = strain(s); }
+      const double st = stress(s), e = strain(s);
+      if (phase_ == Phase::Press) {
+        punch_work_ += std::max(s.walls[punch_].power, 0.0) * s.dt;
+        if (st > max_stress_) { max_stress_ = st; strain_at_max_ = e; }
+        // Readings at the standard strains and at the report stress (first crossing, interpolated).
+        for (std::size_t k = 0; k < d_.report_strains.size(); ++k)
+          if (std::isnan(stress_at_[k]) && e >= d_.report_strains[k])
+            stress_at_[k] = e > last_strain_ ? last_stress_ + (st - last_stress_) * (d_.report_strains[k] - last_strain_) / (e - last_strain_) : st;
+        if (std::isnan(at_stress_.strain) && st >= d_.report_stress) {
+          const double t = st > last_stress_ ? (d_.report_stress - last_stress_) / (st - last_stress_) : 1.0;
+          at_stress_.strain = last_strain_ + t * (e - last_strain_);
+          const double V = area_ * h0_ * (1 - at_stress_.strain);
+          at_stress_.density_wet = (s.solid_mass + s.water_mass) / V;
+          at_stress_.density_dry = s.solid_mass / V;
+          at_stress_.porosity = 1 - s.solid_volume / V;
+        }
+        if (s.step % 100 == 0 && e > 0.02) {
+          const double I = inertial_number(s);
+          if (I > max_inertial_) { max_inertial_ = I; strain_at_max_inertial_ = e; }
+        }
+        last_strain_ = e;
+        last_stress_ = st;
+      }
       const Wall& punch = s.walls[punch_];
       if (punch.motion.done()) { phase_ = Phase::Done; return true; }
       const MotionStage* a = punch.motion.active();
@@ -202,6 +263,43 @@ void DiePressingScene::summary(const System& s, std::map<std::string, double>& v
   out << "  peak punch stress " << max_stress_ / 1e3 << " kPa at strain " << strain_at_max_ << " (packing fraction " << packing_max
       << ")\n";
   out << "  final strain " << strain(s) << ", final stress " << stress(s) / 1e3 << " kPa\n";
+  out << "  stress at strain";
+  for (std::size_t k = 0; k < d_.report_strains.size(); ++k) {
+    char key[64];
+    std::snprintf(key, sizeof key, "stress_at_strain_%.2f_Pa", d_.report_strains[k]);
+    v[key] = stress_at_[k];
+    out << (k ? ", " : " ") << d_.report_strains[k] * 100 << " %: "
+        << (std::isnan(stress_at_[k]) ? std::string("not reached") : fmt_mpa(stress_at_[k]));
+  }
+  out << "\n";
+  char tag[32];
+  std::snprintf(tag, sizeof tag, "%gMPa", d_.report_stress / 1e6);
+  const std::string at = std::string("_at_") + tag;
+  if (!std::isnan(at_stress_.strain)) {
+    v["strain" + at] = at_stress_.strain;
+    v["green_density_wet" + at + "_kg_m3"] = at_stress_.density_wet;
+    v["green_density_dry" + at + "_kg_m3"] = at_stress_.density_dry;
+    v["porosity" + at] = at_stress_.porosity;
+    out << "  at " << d_.report_stress / 1e6 << " MPa (strain " << at_stress_.strain << "): green density " << at_stress_.density_wet / 1e3
+        << " g/cm3 wet, " << at_stress_.density_dry / 1e3 << " g/cm3 dry, porosity " << at_stress_.porosity * 100 << " %\n";
+  } else {
+    out << "  " << d_.report_stress / 1e6 << " MPa not reached (peak " << max_stress_ / 1e6 << " MPa): no green density at "
+        << d_.report_stress / 1e6 << " MPa\n";
+  }
+  long broken = 0, yielded = 0;
+  for (std::size_t k = 0; k < s.bonds.size(); ++k) broken += s.bonds.broken[k], yielded += s.bonds.yielded[k];
+  if (s.bonds.size() > 0) {
+    v["bonds_broken"] = double(broken);
+    v["bonds_yielded"] = double(yielded);
+    out << "  bonds: " << broken << " of " << s.bonds.size() << " broken (" << 100.0 * double(broken) / double(s.bonds.size())
+        << " %), " << yielded << " yielded\n";
+  }
+  v["max_inertial_number"] = max_inertial_;
+  if (max_inertial_ > 1e-3)
+    out << "  warning: the bed left the quasi-static regime: inertial number up to " << max_inertial_ << " (at strain "
+        << strain_at_max_inertial_ << ") > 1e-3; the stress includes inertia: press slower\n";
+  else
+    out << "  quasi-static: inertial number at most " << max_inertial_ << " (< 1e-3)\n";
 }
 
 }  // namespace gp
