@@ -196,7 +196,9 @@ bool DiePressingScene::after_step(System& s) {
           at_stress_.density_dry = s.solid_mass / V;
           at_stress_.porosity = 1 - s.solid_volume / V;
         }
-        if (s.step % 100 == 0 && e > 0.02) {
+        // The quasi-static check counts once the bed carries load (1 % of the report stress): at
+        // the first touches the stress is near zero and I = ... sqrt(rho / P) means nothing.
+        if (s.step % 100 == 0 && st > 0.01 * d_.report_stress) {
           const double I = inertial_number(s);
           if (I > max_inertial_) { max_inertial_ = I; strain_at_max_inertial_ = e; }
         }
@@ -297,9 +299,11 @@ void DiePressingScene::summary(const System& s, std::map<std::string, double>& v
   v["max_inertial_number"] = max_inertial_;
   if (max_inertial_ > 1e-3)
     out << "  warning: the bed left the quasi-static regime: inertial number up to " << max_inertial_ << " (at strain "
-        << strain_at_max_inertial_ << ") > 1e-3; the stress includes inertia: press slower\n";
+        << strain_at_max_inertial_ << ", stress above " << 0.01 * d_.report_stress / 1e6
+        << " MPa) > 1e-3; the stress includes inertia: press slower or scale masses less\n";
   else
-    out << "  quasi-static: inertial number at most " << max_inertial_ << " (< 1e-3)\n";
+    out << "  quasi-static: inertial number at most " << max_inertial_ << " (< 1e-3) once the stress exceeded "
+        << 0.01 * d_.report_stress / 1e6 << " MPa\n";
 }
 
 }  // namespace gp

@@ -16,5 +16,10 @@ gp_test(test_bonds models/test_bonds.cpp)
 gp_test(test_moisture models/test_moisture.cpp)
 gp_test(test_core core/test_neighbor_list.cpp core/test_bed_physics.cpp core/test_walls_and_monitor.cpp)
 gp_test(test_scenes scenes/test_scene_validation.cpp)
+gp_test(test_porcelain scenes/test_porcelain_pressing.cpp)
 gp_test(test_generators generators/test_granule_packing.cpp generators/test_bond_generator.cpp generators/test_granule_template.cpp
   generators/test_granule_placement.cpp)
+
+# The plotting script (core/plot.py, driven by `granupress plot`): figures of a run and of a sweep.
+add_test(NAME "Plot script writes the figures of a run and of a sweep, and refuses bad files"
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/core/test_plot.sh ${CMAKE_SOURCE_DIR}/core/plot.py)

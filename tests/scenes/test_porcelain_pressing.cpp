@@ -1,0 +1,58 @@
+// Regression on the porcelain die-pressing scene, reduced to seconds: the same bed pressed with the
+// dry (w < 5 wt.%) and the wet (w >= 10 wt.%) Table 4 parameters. The paper's trend (Fig. 4, 9):
+// wetter granules give lower stress; we require the stress at 30 % strain of the wet group to be
+// below 0.9 x that of the dry group, and the mass balance to give the wet density from the water.
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "core/JsonReader.hpp"
+#include "core/SceneRunner.hpp"
+#include "scenes/SceneTypes.hpp"
+
+using namespace gp;
+
+namespace {
+
+std::map<std::string, double> press(double w_percent) {
+  std::ifstream in("scenes/porcelain/die_pressing.json");
+  REQUIRE(in);
+  json j = json::parse(in);
+  j["moisture"]["value_percent"] = w_percent;
+  j["particles"]["granule_bed"]["types"][0]["count"] = 8;
+  j["particles"]["granule_bed"]["types"][0]["granule"]["target_count"] = 60;
+  j["particles"]["granule_bed"]["candidates"] = 200;
+  for (auto& w : j["walls"])
+    if (w.contains("radius_m")) w["radius_m"] = 0.75e-3;
+  j["mass_scaling"]["factor"] = 100;
+  j["die_pressing"]["target_strain"] = 0.32;
+  j["die_pressing"]["report"] = {{"strains", {0.3}}, {"stress_Pa", 1e5}};
+  j["output"] = {{"series_interval_s", 1e-5}};
+  const SceneSpec spec = read_scene_text(j.dump(), "scenes/porcelain/die_pressing.json");
+  BuiltScene b = build_scene(spec, make_scene_controller(spec));
+  RunOptions opt;
+  opt.out_dir = (std::filesystem::temp_directory_path() / ("gp_porcelain_w" + std::to_string(int(w_percent)))).string();
+  opt.quiet = true;
+  std::ostringstream log;
+  const RunOutcome r = run_scene(spec, b, opt, log);
+  INFO(log.str());
+  REQUIRE(r.exit_code == 0);
+  return r.summary;
+}
+
+}  // namespace
+
+TEST_CASE("Porcelain pressing: the wet group gives lower stress than the dry group", "[scene][porcelain][moisture]") {
+  const auto dry = press(1.5), wet = press(12.5);
+  const double s_dry = dry.at("stress_at_strain_0.30_Pa"), s_wet = wet.at("stress_at_strain_0.30_Pa");
+  INFO("stress at 30 % strain: dry " << s_dry << " Pa, wet " << s_wet << " Pa");
+  CHECK(s_dry > 0);
+  CHECK(s_wet < 0.9 * s_dry);
+  // Same bed: the dry density is the same; the wet one carries each run's water (X = w / (100 - w)).
+  const double dd = dry.at("green_density_dry_at_0.1MPa_kg_m3"), dw = dry.at("green_density_wet_at_0.1MPa_kg_m3");
+  CHECK(dw == Approx(dd * (1 + 1.5 / 98.5)).epsilon(1e-9));
+  const double wd = wet.at("green_density_dry_at_0.1MPa_kg_m3"), ww = wet.at("green_density_wet_at_0.1MPa_kg_m3");
+  CHECK(ww == Approx(wd * (1 + 12.5 / 87.5)).epsilon(1e-9));
+}
