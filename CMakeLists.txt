@@ -39,6 +39,19 @@ if(NOT CLI11_FOUND)
   message(FATAL_ERROR "granupress needs CLI11: install the Debian package 'libcli11-dev', or run ./setup.sh")
 endif()
 
+# MPI is optional: with it, `granupress sweep` under mpirun spreads its runs over the ranks; without
+# it, sweeps use worker processes (and refuse to run under mpirun).
+option(GRANUPRESS_MPI "Use MPI for sweeps when it is found (Debian: libopenmpi-dev)" ON)
+if(GRANUPRESS_MPI)
+  set(MPI_CXX_SKIP_MPICXX ON)  # the C API only
+  find_package(MPI COMPONENTS CXX QUIET)
+endif()
+if(MPI_CXX_FOUND)
+  message(STATUS "MPI found (MPI ${MPI_CXX_VERSION}): sweeps can run under mpirun")
+else()
+  message(STATUS "MPI not found (or GRANUPRESS_MPI=OFF): sweeps use worker processes only; install libopenmpi-dev for mpirun")
+endif()
+
 find_package(Git QUIET)
 set(GP_GIT_COMMIT "unknown")
 if(GIT_FOUND)
@@ -62,6 +75,10 @@ add_library(granupress_lib STATIC ${GP_CORE_SRC})
 target_include_directories(granupress_lib PUBLIC ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated ${HDF5_INCLUDE_DIRS})
 target_link_libraries(granupress_lib PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX ${HDF5_C_LIBRARIES} CLI11::CLI11)
 target_compile_options(granupress_lib PRIVATE ${GP_WARN})
+if(MPI_CXX_FOUND)
+  target_link_libraries(granupress_lib PUBLIC MPI::MPI_CXX)
+  target_compile_definitions(granupress_lib PUBLIC GRANUPRESS_HAVE_MPI)
+endif()
 
 add_executable(granupress core/main.cpp)
 target_link_libraries(granupress PRIVATE granupress_lib)

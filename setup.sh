@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # granupress set-up: installs the Debian packages it needs (when missing), builds in Release, and
 # runs the default scene. Usage:
-#   ./setup.sh            install + build + run the default scene
+#   ./setup.sh            install + build + run the default scene (porcelain die pressing)
 #   ./setup.sh --test     install + build + run the test suite (ctest)
 #   ./setup.sh --build    install + build only
 set -euo pipefail
@@ -31,5 +31,5 @@ case "$mode" in
   # Tests run one at a time: each one uses all cores through OpenMP.
   --test) cd build && ctest --output-on-failure ;;
   --build) echo "setup: built build/granupress" ;;
-  *) ./build/granupress run scenes/die_pressing/loose_spheres.json --out out/loose_spheres ;;
+  *) ./build/granupress run scenes/porcelain/die_pressing.json --out out/porcelain ;;
 esac

@@ -1,6 +1,10 @@
-// granupress command line: run, check, bench.
+// granupress command line: run, check, generate-granule, sweep, plot, bench.
 #include <CLI/CLI.hpp>
+#include <cstdlib>
+#include <filesystem>
 #include <iostream>
+
+#include <sys/wait.h>
 
 #include <omp.h>
 
@@ -8,6 +12,7 @@
 #include "core/Benchmark.hpp"
 #include "core/JsonReader.hpp"
 #include "core/SceneRunner.hpp"
+#include "core/Sweep.hpp"
 #include "generators/GranuleTemplate.hpp"
 #include "scenes/SceneTypes.hpp"
 
@@ -42,6 +47,23 @@ int main(int argc, char** argv) {
   gen->add_option("scene", scene, "Scene file whose /particles/granule and /bonds/generate describe the granule")->required();
   gen->add_option("--out", granule_out, "Template file to write")->capture_default_str();
 
+  std::string sweep_file;
+  gp::SweepOptions so;
+  auto* sweep = app.add_subcommand("sweep", "Run a base scene many times with parameters replaced (a sweep file), in parallel; "
+                                            "gather the results in DIR/sweep.csv and DIR/sweep.h5. Under mpirun the runs are "
+                                            "spread over the MPI ranks.");
+  sweep->add_option("sweep", sweep_file, "Sweep file (JSON)")->required();
+  sweep->add_option("--out", so.out_dir, "Output folder (sweep.csv, sweep.h5, run_<k>/ for each run)")->required();
+  sweep->add_option("--processes", so.processes, "Worker processes without MPI (default: cores / threads_per_run)")
+      ->check(CLI::Range(1, 4096));
+
+  std::string plot_file, plot_out;
+  auto* plot = app.add_subcommand("plot", "Write PNG figures of a run's results.h5 (stress-strain, density and porosity, bonds, "
+                                          "quasi-static checks, every series) or of a sweep's sweep.h5 (curves by parameter, "
+                                          "density and porosity at 25 MPa against moisture). Needs python3-matplotlib, python3-h5py.");
+  plot->add_option("file", plot_file, "results.h5 or sweep.h5")->required();
+  plot->add_option("--out", plot_out, "Folder for the PNGs (default: the file's folder)");
+
   gp::BenchOptions bo;
   auto* bench = app.add_subcommand("bench", "Time the compression of a dense die bed: particle-steps/s and contact-updates/s.");
   bench->add_option("--particles", bo.particles, "Number of spheres")->capture_default_str();
@@ -60,6 +82,22 @@ int main(int argc, char** argv) {
   if (threads > 0) omp_set_num_threads(threads);
 
   try {
+    if (*plot) {
+      // The figures are drawn by the project's matplotlib script, core/plot.py (Debian's python3).
+      const std::string py = std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+      const std::string script = std::string(gp::kSourceDir) + "/core/plot.py";
+      if (!std::filesystem::exists(script)) throw std::runtime_error("the plot script " + script + " is missing");
+      auto quote = [](const std::string& a) {
+        std::string q = "'";
+        for (char c : a) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+        return q + "'";
+      };
+      std::string cmd = py + " " + quote(script) + " " + quote(plot_file);
+      if (!plot_out.empty()) cmd += " --out " + quote(plot_out);
+      const int rc = std::system(cmd.c_str());
+      return rc == -1 ? kOther : WIFEXITED(rc) ? WEXITSTATUS(rc) : kOther;
+    }
+    if (*sweep) return gp::run_sweep(gp::read_sweep(sweep_file), so, std::cout);  // exit code 1 when a run failed
     if (*run || *check) {
       const gp::SceneSpec spec = gp::read_scene(scene);
       gp::BuiltScene b = gp::build_scene(spec, gp::make_scene_controller(spec));
