@@ -1,9 +1,10 @@
 #include "core/MoistureSetup.hpp"
 
+#include "generators/Rng.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <iomanip>
-#include <random>
 #include <sstream>
 
 namespace gp {
@@ -43,15 +44,13 @@ void apply_to_interaction(const SceneSpec& spec, int a, int b, double w, Interac
 }  // namespace
 
 std::vector<double> draw_granule_moisture(const MoistureSpec& m, std::size_t granules) {
-  std::mt19937_64 g(m.granule_seed);
-  auto uniform = [&] { return (double(g() >> 11) + 0.5) * (1.0 / 9007199254740992.0); };
+  Rng rng(m.granule_seed);
   const double mean = m.law_percent(m.X);
   std::vector<double> w(granules, mean);
   if (m.granule_std_percent <= 0) return w;
   for (double& x : w) {
     for (int tries = 0;; ++tries) {  // Box-Muller, rejected outside [min, max]
-      const double z = std::sqrt(-2 * std::log(uniform())) * std::cos(2 * kPi * uniform());
-      x = mean + m.granule_std_percent * z;
+      x = mean + m.granule_std_percent * rng.normal();
       if ((x >= m.granule_min_percent && x <= m.granule_max_percent) || tries > 10000) break;
     }
     x = std::clamp(x, m.granule_min_percent, m.granule_max_percent);

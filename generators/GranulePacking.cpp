@@ -1,5 +1,6 @@
 #include "generators/GranulePacking.hpp"
 #include "generators/PolydisperseSearch.hpp"
+#include "generators/Rng.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -16,18 +17,6 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kZ90 = 1.2815515655446004;  // standard normal quantile of 0.9
 constexpr double kCoreFraction = 0.7;        // the inner core is r < 0.7 R
-
-struct Rng {
-  std::mt19937_64 g;
-  explicit Rng(std::uint64_t s) : g(s) {}
-  double uniform() { return double(g() >> 11) * (1.0 / 9007199254740992.0); }  // [0, 1)
-  double open_uniform() {  // (0, 1)
-    for (;;) {
-      const double u = uniform();
-      if (u > 0) return u;
-    }
-  }
-};
 
 double normal_cdf(double z) { return 0.5 * std::erfc(-z / std::sqrt(2.0)); }
 double normal_upper(double z) { return 0.5 * std::erfc(z / std::sqrt(2.0)); }

@@ -7,17 +7,13 @@
 #include <stdexcept>
 #include <string>
 
+#include "generators/Rng.hpp"
+
 namespace gp {
 
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-
-struct Rng {
-  std::mt19937_64 g;
-  explicit Rng(std::uint64_t s) : g(s) {}
-  double uniform() { return double(g() >> 11) * (1.0 / 9007199254740992.0); }
-};
 
 // Uniformly distributed rotation (Shoemake, "Uniform random rotations", Graphics Gems III, 1992):
 // the unit quaternion from three uniform numbers, turned into a matrix.

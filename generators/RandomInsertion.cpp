@@ -7,21 +7,12 @@
 #include <stdexcept>
 #include <vector>
 
+#include "generators/Rng.hpp"
+
 namespace gp {
 
 namespace {
 constexpr double kPi = 3.14159265358979323846;
-
-struct Rng {
-  std::mt19937_64 g;
-  explicit Rng(std::uint64_t s) : g(s) {}
-  double uniform() { return double(g() >> 11) * (1.0 / 9007199254740992.0); }
-  double normal() {  // Box-Muller
-    double u1 = uniform();
-    while (u1 <= 0) u1 = uniform();
-    return std::sqrt(-2 * std::log(u1)) * std::cos(2 * kPi * uniform());
-  }
-};
 
 double sample_radius(const SizeDistribution& d, Rng& rng) {
   switch (d.kind) {

@@ -18,6 +18,12 @@ std::string fmt_mpa(double pa) {
   std::snprintf(b, sizeof b, "%.4g MPa", pa / 1e6);
   return b;
 }
+std::string fmt_stress(double pa) {  // kPa below 1 MPa, else MPa
+  if (std::abs(pa) >= 1e6) return fmt_mpa(pa);
+  char b[32];
+  std::snprintf(b, sizeof b, "%.4g kPa", pa / 1e3);
+  return b;
+}
 int find_wall(const System& s, const std::string& name) {
   for (std::size_t i = 0; i < s.walls.size(); ++i)
     if (s.walls[i].name == name) return int(i);
@@ -262,9 +268,9 @@ void DiePressingScene::summary(const System& s, std::map<std::string, double>& v
   else
     out << "  warning: NOT settled after " << settle_time_ << " s: the fastest particle moved at " << settle_vmax_
         << " m/s (> " << d_.settle_speed << " m/s, /die_pressing/settle/speed_m_s) when pressing began; give more max_time_s\n";
-  out << "  peak punch stress " << max_stress_ / 1e3 << " kPa at strain " << strain_at_max_ << " (packing fraction " << packing_max
+  out << "  peak punch stress " << fmt_stress(max_stress_) << " at strain " << strain_at_max_ << " (packing fraction " << packing_max
       << ")\n";
-  out << "  final strain " << strain(s) << ", final stress " << stress(s) / 1e3 << " kPa\n";
+  out << "  final strain " << strain(s) << ", final stress " << fmt_stress(stress(s)) << "\n";
   out << "  stress at strain";
   for (std::size_t k = 0; k < d_.report_strains.size(); ++k) {
     char key[64];
