@@ -517,6 +517,18 @@ def pick_stress(d, want=25.0):
     return s, d[s]
 
 
+
+def finish_law_panel(ax, p0, xl, stress_mpa, law, law_note, ylabel, what):
+    """Axes of a green-body panel, with the paper's Table 3 law when the parameter is moisture at 25 MPa."""
+    if p0.moisture and p0.numeric and stress_mpa == 25.0:
+        a, b = law
+        ax.plot(xl, a * np.exp(b * xl), "-", color="0.35", lw=1.2, label=f"paper (Table 3): {a:g} exp({b:g} w){law_note}")
+    ax.set_xlabel(p0.axis_label())
+    p0.set_axis(ax)
+    ax.set_ylabel(ylabel)
+    ax.set_title(f"{what} at {stress_mpa:g} MPa")
+    ax.legend()
+
 def plot_sweep(path, f, out, stem):
     tgroup = f["table"]
     table = read_table(tgroup)
@@ -637,27 +649,11 @@ def plot_sweep(path, f, out, stem):
                 kind = "wet" if c == c_wet else "dry" if c == c_dry else ""
                 ax.plot(x, table[c][rows] / 1000.0, mk, color=colr, ms=6,
                         label=f"simulation, {kind}" if kind else "simulation")
-            if p0.moisture and p0.numeric and s_d == 25.0:
-                a, b = PAPER_WET_DENSITY_G_CM3
-                ax.plot(xl, a * np.exp(b * xl), "-", color="0.35", lw=1.2,
-                        label=f"paper (Table 3): {a:g} exp({b:g} w), wet")
-            ax.set_xlabel(p0.axis_label())
-            p0.set_axis(ax)
-            ax.set_ylabel("green density (g/cm³)")
-            ax.set_title(f"green density at {s_d:g} MPa")
-            ax.legend()
+            finish_law_panel(ax, p0, xl, s_d, PAPER_WET_DENSITY_G_CM3, ", wet", "green density (g/cm³)", "green density")
         if c_por:
             ax = axes.pop(0)
             ax.plot(x, porosity_percent(c_por, table[c_por][rows]), "o", color="tab:red", ms=6, label="simulation")
-            if p0.moisture and p0.numeric and s_p == 25.0:
-                a, b = PAPER_POROSITY_PERCENT
-                ax.plot(xl, a * np.exp(b * xl), "-", color="0.35", lw=1.2,
-                        label=f"paper (Table 3): {a:g} exp({b:g} w)")
-            ax.set_xlabel(p0.axis_label())
-            p0.set_axis(ax)
-            ax.set_ylabel("porosity (%)")
-            ax.set_title(f"porosity at {s_p:g} MPa")
-            ax.legend()
+            finish_law_panel(ax, p0, xl, s_p, PAPER_POROSITY_PERCENT, "", "porosity (%)", "porosity")
         fig.suptitle(f"{title}: green body against {p0.symbol}{subtitle}")
         fig.tight_layout()
         save(fig, os.path.join(out, f"{stem}_density_porosity.png"), written)
