@@ -68,6 +68,7 @@ std::vector<std::string> apply_granule_moisture(const SceneSpec& spec, const std
   for (int m = 0; m < n0; ++m) base[m] = m;
   std::vector<int> clone(n0, -1);
   const int bond_base = spec.bond_file_material;
+  std::vector<int> bond_material_of_granule(granules.size(), bond_base);
   for (std::size_t g = 0; g < granules.size(); ++g) {
     std::fill(clone.begin(), clone.end(), -1);
     const PlacedGranule& pg = granules[g];
@@ -88,11 +89,17 @@ std::vector<std::string> apply_granule_moisture(const SceneSpec& spec, const std
       BondMaterial bm = spec.bond_materials[bond_base];
       bm.name += "@granule" + std::to_string(g);
       apply_to_bond(spec, bond_base, w[g], bm);
-      const int bi = int(s.bond_materials.size());
+      bond_material_of_granule[g] = int(s.bond_materials.size());
       s.bond_materials.push_back(bm);
-      for (std::size_t k = 0; k < s.bonds.size(); ++k)
-        if (std::size_t(s.bonds.i[k]) >= pg.first && std::size_t(s.bonds.i[k]) < pg.first + pg.count) s.bonds.material[k] = bi;
     }
+  }
+  if (!s.bond_materials.empty()) {
+    // A bond belongs to the granule of its particles (bonds never join two granules).
+    std::vector<int> granule_of(s.p.size(), -1);
+    for (std::size_t g = 0; g < granules.size(); ++g)
+      for (std::size_t k = granules[g].first; k < granules[g].first + granules[g].count; ++k) granule_of[k] = int(g);
+    for (std::size_t k = 0; k < s.bonds.size(); ++k)
+      if (granule_of[s.bonds.i[k]] >= 0) s.bonds.material[k] = bond_material_of_granule[granule_of[s.bonds.i[k]]];
   }
   const int n = int(s.materials.size());
   InteractionTable t;
