@@ -133,7 +133,7 @@ void mass_balance(const SceneSpec& spec, const std::vector<double>& X_of_particl
     // the water is a plasticizer of the bonds, not part of the primary particles).
     const int mat = s.p.material[i];
     const int base = mat < int(s.material_base.size()) ? s.material_base[mat] : mat;
-    const bool swollen = base < int(spec.swelling.size()) && spec.swelling[base].has_value();
+    const bool swollen = base < int(spec.swollen.size()) && spec.swollen[base].has_value();
     const double solid = swollen ? m / (1 + X) : m;
     s.solid_mass += solid;
     s.water_mass += X * solid;

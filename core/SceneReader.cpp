@@ -113,9 +113,10 @@ double parameter(JsonObject& o, const std::string& key, double lo, double hi, st
   if (!o.is_object(key)) return o.number(key, lo, hi, def, lo_open, unit);
   const std::string path = o.path() + "/" + key;
   auto lo_obj = o.object(key);
+  const std::size_t errors_before = o.diag().errors.size();
   const MoistureLaw law = read_law(*lo_obj);
   const double fallback = def.value_or(lo_open ? lo + 1 : lo);
-  if (!o.diag().errors.empty()) return fallback;
+  if (o.diag().errors.size() > errors_before) return fallback;  // the law itself is malformed
   const double vmin = law.min_value(), vmax = law.max_value();
   if (vmin < lo || (lo_open && vmin <= lo) || vmax > hi) {
     o.diag().error(path, "the law's values run from " + num(vmin) + " to " + num(vmax) + "; allowed: " + (lo_open ? "> " : ">= ") +
@@ -146,35 +147,28 @@ void read_materials(JsonObject& root, SceneSpec& s) {
     mat.density = m.number("density_kg_m3", 0, 1e5, std::nullopt, true, "kg/m^3");
     mat.young = parameter(m, "young_Pa", 0, 1e13, std::nullopt, true, "Pa", s, MoistureParameter::Target::Young, int(s.materials.size()));
     mat.poisson = m.number("poisson", -0.99, 0.4999);
-    std::optional<SwellingSpec> sw;
+    s.swollen.resize(s.materials.size() + 1);
     if (auto so = m.object("swelling")) {
-      SwellingSpec q;
-      q.coefficient = so->number("coefficient", 0, 10, 1.0);
-      q.water_density = so->number("water_density_kg_m3", 0, 1e5, 1000.0, true, "kg/m^3");
-      q.halving = so->string("modulus_law", {"linear", "halving"}, "linear") == "halving";
-      q.modulus_drop_per_percent = so->number("modulus_drop_per_percent", 0, 1, 0.05);
+      const double coefficient = so->number("coefficient", 0, 10, 1.0);
+      const double water_density = so->number("water_density_kg_m3", 0, 1e5, 1000.0, true, "kg/m^3");
+      const bool halving = so->string("modulus_law", {"linear", "halving"}, "linear") == "halving";
+      const double drop = so->number("modulus_drop_per_percent", 0, 1, 0.05);
       so->finish();
       if (!s.moisture) m.diag().error(m.path() + "/swelling", "the swelling model needs the scene's moisture: add \"moisture\": {\"value_percent\": ...}");
       else {
         const double w = s.moisture->law_percent(s.moisture->X);
         try {
-          const SwollenGrain g = swell(mat.density, s.moisture->X, w, q.coefficient, q.water_density, q.halving, q.modulus_drop_per_percent);
+          const SwollenGrain g = swell(mat.density, s.moisture->X, w, coefficient, water_density, halving, drop);
           s.moisture_record.push_back(m.path() + "/swelling: radius x " + num(g.radius_factor) + ", density " + num(mat.density) +
                                       " -> " + num(g.density) + " kg/m^3, moduli x " + num(g.modulus_factor) + " (w = " + num(w) + " %)");
           mat.density = g.density;
           mat.young *= g.modulus_factor;
-          s.radius_factor.resize(s.materials.size() + 1, 1.0);
-          s.radius_factor[s.materials.size()] = g.radius_factor;
-          s.modulus_factor.resize(s.materials.size() + 1, 1.0);
-          s.modulus_factor[s.materials.size()] = g.modulus_factor;
+          s.swollen[s.materials.size()] = g;
         } catch (const std::domain_error& e) {
           m.diag().error(m.path() + "/swelling", e.what());
         }
       }
-      sw = q;
     }
-    s.swelling.resize(s.materials.size() + 1);
-    s.swelling[s.materials.size()] = sw;
     m.finish();
     for (const auto& other : s.materials)
       if (other.name == mat.name && !mat.name.empty()) m.diag().error(m.path() + "/name", "material \"" + mat.name + "\" is defined twice");
@@ -198,9 +192,9 @@ void read_interactions(JsonObject& root, SceneSpec& s) {
       ia.kn = o.number("kn_N_m", 0, kInf, std::nullopt, true, "N/m");
       ia.ks = o.number("ks_N_m", 0, kInf, ia.kn * 0.8, false, "N/m");
       // Swollen grains are softer: their springs in series, each scaled by its grain's factor.
-      auto f = [&](int m) { return m < int(s.modulus_factor.size()) ? s.modulus_factor[m] : 1.0; };
-      if (f(a) != 1.0 || f(b) != 1.0) {
-        const double k = 2 / (1 / f(a) + 1 / f(b));
+      const double fa = s.modulus_factor(a), fb = s.modulus_factor(b);
+      if (fa != 1.0 || fb != 1.0) {
+        const double k = 2 / (1 / fa + 1 / fb);
         ia.kn *= k;
         ia.ks *= k;
         s.moisture_record.push_back(o.path() + ": kn, ks x " + num(k) + " (swelling)");
@@ -327,9 +321,8 @@ void read_particles(JsonObject& root, SceneSpec& s) {
   if (!s.materials.empty()) ins.density = s.materials[ins.material].density;
   ins.seed = std::uint64_t(po->integer("seed", 0, 1L << 62, 1));
   if (auto so = po->object("radius_m", true)) ins.size = read_size(*so);
-  if (ins.material < int(s.radius_factor.size()) && s.radius_factor[ins.material] != 1.0) {
+  if (const double f = s.radius_factor(ins.material); f != 1.0) {
     // Swollen grains: every size of the (dry) distribution grows by the same factor.
-    const double f = s.radius_factor[ins.material];
     ins.size.a *= f;
     if (ins.size.kind != SizeDistribution::Kind::LogNormal) ins.size.b *= f;
     ins.size.min *= f;
@@ -648,7 +641,7 @@ SceneSpec read_scene_text(const std::string& text, const std::string& name) {
   }
   for (const GranuleSpec* g : generated_granules(s))
     for (const auto& c : g->components)
-      if (c.material < int(s.swelling.size()) && s.swelling[c.material])
+      if (c.material < int(s.swollen.size()) && s.swollen[c.material])
         d.error("/materials/" + std::to_string(c.material) + "/swelling",
                 "the swelling model is for loose grains (biomass); granule components cannot swell: give their moisture laws instead");
   if (s.granule_bed) {

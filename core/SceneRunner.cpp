@@ -143,6 +143,12 @@ GranuleTemplate make_granule_type(const GranuleSource& g, const SceneSpec& spec,
 
 namespace {
 
+std::vector<double> densities(const SceneSpec& spec) {
+  std::vector<double> d;
+  for (const auto& m : spec.materials) d.push_back(m.density);
+  return d;
+}
+
 void place_granule_bed(const GranuleBedSpec& bed, const SceneSpec& spec, System& s, BuiltScene& b) {
   std::vector<GranuleTemplate> types;
   for (std::size_t k = 0; k < bed.types.size(); ++k) {
@@ -167,9 +173,7 @@ void place_granule_bed(const GranuleBedSpec& bed, const SceneSpec& spec, System&
   ps.candidates = bed.candidates;
   ps.clearance = bed.clearance;
   ps.seed = bed.seed;
-  std::vector<double> density;
-  for (const auto& m : spec.materials) density.push_back(m.density);
-  const PlacementReport rep = place_granules(ptrs, ps, density, spec.bond_file_material, s.p, s.bonds);
+  const PlacementReport rep = place_granules(ptrs, ps, densities(spec), spec.bond_file_material, s.p, s.bonds);
   b.granules = rep.granules;
   std::ostringstream o;
   o << std::setprecision(4) << "granule bed  " << rep.granules.size() << " granules placed in the die (diameter "
@@ -196,13 +200,8 @@ BuiltScene build_scene(const SceneSpec& spec, std::unique_ptr<SceneController> c
     std::vector<long> ids;
     if (spec.granule) {
       // One granule, as generated (or as saved), centred where the scene says.
-      const GranuleTemplate t = make_granule_type(*spec.granule, spec, b.info);
-      const std::size_t first = s.p.size();
-      for (std::size_t k = 0; k < t.r.size(); ++k)
-        s.p.add(t.x[k] + spec.granule->center, t.r[k], spec.materials[t.material[k]].density, t.material[k]);
-      for (std::size_t k = 0; k < t.bonds.size(); ++k)
-        s.bonds.add(int(first) + t.bonds.i[k], int(first) + t.bonds.j[k], t.bonds.diameter[k], t.bonds.length0[k],
-                    spec.bond_file_material);
+      append_granule(make_granule_type(*spec.granule, spec, b.info), spec.granule->center, kNoRotation, densities(spec),
+                     spec.bond_file_material, s.p, s.bonds);
     }
     if (spec.granule_bed) place_granule_bed(*spec.granule_bed, spec, s, b);
     if (!spec.particle_file.empty()) {
@@ -210,16 +209,16 @@ BuiltScene build_scene(const SceneSpec& spec, std::unique_ptr<SceneController> c
       read_particle_csv(spec.particle_file, spec.materials[spec.particle_file_material].density, spec.particle_file_material,
                         s.p, &ids);
       const int m = spec.particle_file_material;
-      if (m < int(spec.radius_factor.size()) && spec.radius_factor[m] != 1.0) {
-        // Swollen grains: radii grow, mass follows the swollen density (read_particle_csv used it).
-        Particles q;
-        for (std::size_t k = first; k < s.p.size(); ++k) q.add(s.p.x[k], s.p.r[k] * spec.radius_factor[m], spec.materials[m].density, m);
+      if (const double f = spec.radius_factor(m); f != 1.0) {
+        // Swollen grains: radii grow by f at the swollen density (read_particle_csv used it), so mass by f^3.
         for (std::size_t k = first; k < s.p.size(); ++k) {
-          const std::size_t i = k - first;
-          s.p.r[k] = q.r[i]; s.p.m[k] = q.m[i]; s.p.inv_m[k] = q.inv_m[i]; s.p.inv_inertia[k] = q.inv_inertia[i];
+          s.p.r[k] *= f;
+          s.p.m[k] *= f * f * f;
+          s.p.inv_m[k] = 1 / s.p.m[k];
+          s.p.inv_inertia[k] = 1 / (0.4 * s.p.m[k] * s.p.r[k] * s.p.r[k]);
         }
-        b.warnings.push_back("note: particles of " + spec.particle_file + " swelled by the radius factor " +
-                             std::to_string(spec.radius_factor[m]) + " in place: they may overlap");
+        b.warnings.push_back("note: particles of " + spec.particle_file + " swelled by the radius factor " + std::to_string(f) +
+                             " in place: they may overlap");
       }
     }
     if (!spec.bond_file.empty()) {

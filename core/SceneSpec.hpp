@@ -12,6 +12,7 @@
 #include "models/BondMaterial.hpp"
 #include "models/Material.hpp"
 #include "models/MoistureLaw.hpp"
+#include "models/SwellingBed.hpp"
 
 namespace gp {
 
@@ -81,15 +82,6 @@ struct MoistureParameter {
   std::string path;   // JSON path, for messages and the record
 };
 
-// Swelling-bed model (seed 000): moisture is absorbed into the grains; their volume grows linearly
-// with the absorbed water volume, density follows, moduli fall with moisture.
-struct SwellingSpec {
-  double coefficient = 1.0;             // grain volume gained per volume of water absorbed [-]
-  double water_density = 1000;          // [kg/m^3]
-  bool halving = false;                 // moduli: false: E = E0 (1 - k w); true: E = E0 0.5^(w / 10 %)
-  double modulus_drop_per_percent = 0.05;  // k [1/%]: the paper's +10 % moisture -> -50 % moduli
-};
-
 struct SceneSpec {
   std::string file;        // where it came from
   std::string text;        // the scene file as given (provenance)
@@ -99,9 +91,9 @@ struct SceneSpec {
   InteractionTable interactions;
   std::optional<MoistureSpec> moisture;
   std::vector<MoistureParameter> moisture_parameters;
-  std::vector<std::optional<SwellingSpec>> swelling;  // per material
-  std::vector<double> radius_factor;                  // per material: swelling (1 without)
-  std::vector<double> modulus_factor;                 // per material: swelling (1 without)
+  std::vector<std::optional<SwollenGrain>> swollen;   // per material: the swelling-bed model's result
+  double radius_factor(int m) const { return m < int(swollen.size()) && swollen[m] ? swollen[m]->radius_factor : 1.0; }
+  double modulus_factor(int m) const { return m < int(swollen.size()) && swollen[m] ? swollen[m]->modulus_factor : 1.0; }
   std::vector<std::string> moisture_record;           // "path = value used" lines
   std::string contact_model = "hertz_mindlin", rolling_model = "none";
   bool clip_attractive = false;

@@ -17,15 +17,7 @@ constexpr double kPi = 3.14159265358979323846;
 
 // Uniformly distributed rotation (Shoemake, "Uniform random rotations", Graphics Gems III, 1992):
 // the unit quaternion from three uniform numbers, turned into a matrix.
-struct Matrix3 {
-  double m[3][3];
-  Vec3 operator()(const Vec3& v) const {
-    return {m[0][0] * v.x + m[0][1] * v.y + m[0][2] * v.z, m[1][0] * v.x + m[1][1] * v.y + m[1][2] * v.z,
-            m[2][0] * v.x + m[2][1] * v.y + m[2][2] * v.z};
-  }
-};
-
-Matrix3 random_rotation(Rng& rng) {
+Rotation random_rotation(Rng& rng) {
   const double u1 = rng.uniform(), u2 = rng.uniform(), u3 = rng.uniform();
   const double a = std::sqrt(1 - u1), b = std::sqrt(u1);
   const double x = a * std::sin(2 * kPi * u2), y = a * std::cos(2 * kPi * u2);
@@ -36,6 +28,14 @@ Matrix3 random_rotation(Rng& rng) {
 }
 
 }  // namespace
+
+void append_granule(const GranuleTemplate& t, const Vec3& center, const Rotation& rot, const std::vector<double>& density,
+                    int bond_material, Particles& p, BondList& bonds) {
+  const int first = int(p.size());
+  for (std::size_t k = 0; k < t.r.size(); ++k) p.add(center + rot(t.x[k]), t.r[k], density.at(t.material[k]), t.material[k]);
+  for (std::size_t k = 0; k < t.bonds.size(); ++k)
+    bonds.add(first + t.bonds.i[k], first + t.bonds.j[k], t.bonds.diameter[k], t.bonds.length0[k], bond_material);
+}
 
 double bounding_radius(const GranuleTemplate& t) {
   double R = 0;
@@ -61,6 +61,7 @@ PlacementReport place_granules(const std::vector<const GranuleTemplate*>& types,
   for (std::size_t k = order.size(); k > 1; --k) std::swap(order[k - 1], order[std::size_t(rng.uniform() * double(k))]);
 
   PlacementReport rep;
+  rep.bed_top = spec.floor_z;
   std::vector<Vec3> centers;
   std::vector<double> radii;
   double bounding_volume = 0, bounding_top = spec.floor_z;
@@ -85,21 +86,14 @@ PlacementReport place_granules(const std::vector<const GranuleTemplate*>& types,
     bounding_top = std::max(bounding_top, best.z + Rt);
 
     const GranuleTemplate& g = *types[t];
-    const Matrix3 rot = spec.random_orientation ? random_rotation(rng) : Matrix3{{{1, 0, 0}, {0, 1, 0}, {0, 0, 1}}};
     PlacedGranule pg;
     pg.type = t;
     pg.center = best;
     pg.bounding_radius = Rt;
     pg.first = p.size();
     pg.count = g.r.size();
-    for (std::size_t k = 0; k < g.r.size(); ++k) {
-      const Vec3 x = best + rot(g.x[k]);
-      p.add(x, g.r[k], density.at(g.material[k]), g.material[k]);
-      rep.bed_top = std::max(rep.bed_top, x.z + g.r[k]);
-    }
-    for (std::size_t k = 0; k < g.bonds.size(); ++k)
-      bonds.add(int(pg.first) + g.bonds.i[k], int(pg.first) + g.bonds.j[k], g.bonds.diameter[k], g.bonds.length0[k],
-                bond_material);
+    append_granule(g, best, spec.random_orientation ? random_rotation(rng) : kNoRotation, density, bond_material, p, bonds);
+    for (std::size_t k = pg.first; k < p.size(); ++k) rep.bed_top = std::max(rep.bed_top, p.x[k].z + p.r[k]);
     rep.granules.push_back(pg);
   }
   const double area = kPi * spec.die_radius * spec.die_radius;

@@ -15,6 +15,7 @@
 #include "core/Bonds.hpp"
 #include "core/Particles.hpp"
 #include "generators/GranuleTemplate.hpp"
+#include "models/BondKinematics.hpp"
 
 namespace gp {
 
@@ -42,6 +43,13 @@ struct PlacementReport {
   double bounding_packing = 0;        // bounding-sphere volume / (die area x bounding-bed height)
   double seconds = 0;
 };
+
+inline constexpr Rotation kNoRotation{{{1, 0, 0}, {0, 1, 0}, {0, 0, 1}}};
+
+// Appends one copy of a template: its origin at `center`, turned by `rot`; particle densities by
+// (scene) material; every bond with `bond_material`.
+void append_granule(const GranuleTemplate& t, const Vec3& center, const Rotation& rot, const std::vector<double>& density,
+                    int bond_material, Particles& p, BondList& bonds);
 
 // The bounding radius of a template about its origin.
 double bounding_radius(const GranuleTemplate& t);

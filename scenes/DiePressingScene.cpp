@@ -48,10 +48,7 @@ void DiePressingScene::start(System& s) {
   area_ = kPi * s.walls[die_].radius * s.walls[die_].radius;
   floor_z_ = s.walls[floor_].point.z;
   double top = -1e300;
-  for (std::size_t i = 0; i < s.p.size(); ++i) {
-    top = std::max(top, s.p.x[i].z + s.p.r[i]);
-    solid_volume_ += 4.0 / 3.0 * kPi * std::pow(s.p.r[i], 3);
-  }
+  for (std::size_t i = 0; i < s.p.size(); ++i) top = std::max(top, s.p.x[i].z + s.p.r[i]);
   if (d_.park_punch_above_bed && s.walls[punch_].point.z < top) {
     // A generated bed: its height is known only now. Park the punch one largest diameter above it.
     double rmax = 0;
@@ -248,8 +245,8 @@ double DiePressingScene::expected_impact_speed(const System& s) const {
 }
 
 void DiePressingScene::summary(const System& s, std::map<std::string, double>& v, std::ostream& out) const {
-  const double packing0 = solid_volume_ / (area_ * h0_);
-  const double packing_max = solid_volume_ / (area_ * h0_ * (1 - strain_at_max_));
+  const double packing0 = s.solid_volume / (area_ * h0_);
+  const double packing_max = s.solid_volume / (area_ * h0_ * (1 - strain_at_max_));
   v["bed_height_m"] = h0_;
   v["settle_time_s"] = settle_time_;
   v["max_stress_Pa"] = max_stress_;
