@@ -34,6 +34,11 @@ find_package(HDF5 COMPONENTS C QUIET)
 if(NOT HDF5_FOUND)
   message(FATAL_ERROR "granupress needs HDF5 (C API): install the Debian package 'libhdf5-dev', or run ./setup.sh")
 endif()
+# NLopt (Debian 'libnlopt-cxx-dev'): the derivative-free bounded optimizer (BOBYQA) of `granupress calibrate`.
+find_package(NLopt QUIET CONFIG)
+if(NOT NLopt_FOUND)
+  message(FATAL_ERROR "granupress needs NLopt: install the Debian package 'libnlopt-cxx-dev', or run ./setup.sh")
+endif()
 find_package(CLI11 QUIET CONFIG)
 if(NOT CLI11_FOUND)
   message(FATAL_ERROR "granupress needs CLI11: install the Debian package 'libcli11-dev', or run ./setup.sh")
@@ -73,7 +78,7 @@ file(GLOB GP_CORE_SRC CONFIGURE_DEPENDS core/*.cpp models/*.cpp generators/*.cpp
 list(REMOVE_ITEM GP_CORE_SRC ${CMAKE_SOURCE_DIR}/core/main.cpp)
 add_library(granupress_lib STATIC ${GP_CORE_SRC})
 target_include_directories(granupress_lib PUBLIC ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated ${HDF5_INCLUDE_DIRS})
-target_link_libraries(granupress_lib PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX ${HDF5_C_LIBRARIES} CLI11::CLI11)
+target_link_libraries(granupress_lib PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX ${HDF5_C_LIBRARIES} CLI11::CLI11 NLopt::nlopt)
 target_compile_options(granupress_lib PRIVATE ${GP_WARN})
 if(MPI_CXX_FOUND)
   target_link_libraries(granupress_lib PUBLIC MPI::MPI_CXX)
@@ -83,6 +88,10 @@ endif()
 add_executable(granupress core/main.cpp)
 target_link_libraries(granupress PRIVATE granupress_lib)
 target_compile_options(granupress PRIVATE ${GP_WARN})
+
+# The Dyssol pressing unit (a flowsheet unit that reads granupress surrogates), built when
+# libdyssol-dev is installed.
+add_subdirectory(models/dyssol)
 
 enable_testing()
 add_subdirectory(tests)

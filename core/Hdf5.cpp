@@ -62,4 +62,35 @@ void write_dataset(hid_t loc, const std::string& name, const int* data, hsize_t 
   write_any(loc, name, H5T_NATIVE_INT, data, rows, cols);
 }
 
+std::vector<double> read_dataset(hid_t loc, const std::string& name) {
+  if (!exists(loc, name)) throw std::runtime_error("HDF5: no dataset " + name);
+  hid_t d = H5Dopen2(loc, name.c_str(), H5P_DEFAULT);
+  if (d < 0) throw std::runtime_error("HDF5: cannot open dataset " + name);
+  hid_t space = H5Dget_space(d);
+  const hssize_t n = H5Sget_simple_extent_npoints(space);
+  std::vector<double> v(n > 0 ? std::size_t(n) : 0);
+  const herr_t e = v.empty() ? 0 : H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
+  H5Sclose(space);
+  H5Dclose(d);
+  if (e < 0) throw std::runtime_error("HDF5: cannot read dataset " + name + " as numbers");
+  return v;
+}
+
+bool exists(hid_t loc, const std::string& path) {
+  std::size_t pos = 0;
+  while (true) {
+    pos = path.find('/', pos + 1);
+    const std::string head = path.substr(0, pos);
+    if (!head.empty() && head != "/" && H5Lexists(loc, head.c_str(), H5P_DEFAULT) <= 0) return false;
+    if (pos == std::string::npos) return true;
+  }
+}
+
+std::string escaped_name(const std::string& column) {
+  if (column.find_first_of("/~") == std::string::npos && column != ".") return column;
+  std::string e;
+  for (char c : column) e += c == '~' ? std::string("~0") : c == '/' ? std::string("~1") : std::string(1, c);
+  return e;
+}
+
 }  // namespace gp::h5

@@ -4,6 +4,7 @@
 #include <hdf5.h>
 
 #include <string>
+#include <vector>
 
 namespace gp::h5 {
 
@@ -14,5 +15,11 @@ std::string read_attr(hid_t obj, const std::string& name);  // "" when absent
 // A 1-D (cols == 1) or rows x cols dataset of doubles or ints.
 void write_dataset(hid_t loc, const std::string& name, const double* data, hsize_t rows, hsize_t cols = 1);
 void write_dataset(hid_t loc, const std::string& name, const int* data, hsize_t rows, hsize_t cols = 1);
+// A dataset's values as doubles (any numeric type, any shape, flattened); throws when absent.
+std::vector<double> read_dataset(hid_t loc, const std::string& name);
+bool exists(hid_t loc, const std::string& path);  // a link at path (each level checked)
+// HDF5 names cannot hold '/': a column named by a JSON pointer is stored escaped as in a pointer
+// token ('~' -> "~0", '/' -> "~1"): /moisture/value_percent -> ~1moisture~1value_percent.
+std::string escaped_name(const std::string& column);
 
 }  // namespace gp::h5

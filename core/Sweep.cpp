@@ -132,14 +132,7 @@ std::string csv_cell(const std::string& s) {
   return q + "\"";
 }
 
-// HDF5 names cannot hold '/': a column named by a JSON pointer is stored escaped as in a pointer
-// token ('~' -> "~0", '/' -> "~1"): /moisture/value_percent -> ~1moisture~1value_percent.
-std::string h5_name(const std::string& column) {
-  if (column.find_first_of("/~") == std::string::npos && column != ".") return column;
-  std::string e;
-  for (char c : column) e += c == '~' ? std::string("~0") : c == '/' ? std::string("~1") : std::string(1, c);
-  return e;
-}
+std::string h5_name(const std::string& column) { return h5::escaped_name(column); }
 
 // Fixed-length strings (null padded), one per entry: a 1-D dataset or an attribute.
 void write_strings(hid_t loc, const std::string& name, const std::vector<std::string>& v, bool attribute) {

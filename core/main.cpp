@@ -1,17 +1,17 @@
-// granupress command line: run, check, generate-granule, sweep, plot, bench.
+// granupress command line: run, check, generate-granule, sweep, plot, bench, fit-law, reproduce-laws,
+// export-surrogate, calibrate.
 #include <CLI/CLI.hpp>
-#include <cstdlib>
-#include <filesystem>
 #include <iostream>
-
-#include <sys/wait.h>
 
 #include <omp.h>
 
 #include "Version.hpp"
 #include "core/Benchmark.hpp"
+#include "core/FitCommand.hpp"
 #include "core/JsonReader.hpp"
+#include "core/PlotScript.hpp"
 #include "core/SceneRunner.hpp"
+#include "core/Surrogate.hpp"
 #include "core/Sweep.hpp"
 #include "generators/GranuleTemplate.hpp"
 #include "scenes/SceneTypes.hpp"
@@ -74,6 +74,42 @@ int main(int argc, char** argv) {
   bench->add_option("--threads", bo.thread_counts, "Thread counts to time (default: 1 and all)");
   bench->add_option("--what", bo.what, "contacts, bonds or all")->check(CLI::IsMember({"contacts", "bonds", "all"}))->capture_default_str();
 
+  gp::FitLawOptions fo;
+  auto* fit = app.add_subcommand("fit-law", "Fit y = a exp(b x) to points of a sweep (sweep.h5) or a CSV, with standard errors, R² and "
+                                            "prediction bounds, and the linear-in-log fit as a check; or Heckel / Kawakita to one "
+                                            "run's pressing curve (results.h5). Writes fit_<y>.json and a PNG.");
+  fit->add_option("input", fo.input, "sweep.h5 or CSV (exponential), results.h5 (heckel, kawakita)")->required();
+  fit->add_option("--x", fo.x, "x column: a sweep parameter (e.g. /moisture/value_percent) or summary key; 'moisture' means "
+                               "moisture_percent")->capture_default_str();
+  fit->add_option("--y", fo.y, "y column; 'green_density' means green_density_wet_at_25MPa_kg_m3, 'porosity' porosity_at_25MPa")
+      ->capture_default_str();
+  fit->add_option("--law", fo.law, "exponential, heckel or kawakita")->check(CLI::IsMember({"exponential", "heckel", "kawakita"}))
+      ->capture_default_str();
+  fit->add_option("--level", fo.level, "Level of the prediction bounds")->check(CLI::Range(0.5, 0.9999))->capture_default_str();
+  fit->add_option("--scale", fo.scale, "Multiply y by this first (0.001: kg/m³ to g/cm³; 100: fraction to %)")->capture_default_str();
+  fit->add_option("--p-min", fo.p_min_Pa, "Heckel/Kawakita: lowest pressure fitted [Pa] (default 10 % of the peak)");
+  fit->add_option("--p-max", fo.p_max_Pa, "Heckel/Kawakita: highest pressure fitted [Pa] (default the peak)");
+  fit->add_option("--out", fo.out_dir, "Folder for fit_<y>.json and the PNG (default: the input's folder)");
+  bool no_plot = false;
+  fit->add_flag("--no-plot", no_plot, "Do not draw the PNG");
+
+  gp::ReproduceLawsOptions ro;
+  auto* repro = app.add_subcommand("reproduce-laws", "Run the porcelain moisture sweep (or reuse OUT/sweep.h5 made by the same "
+                                                     "files), fit the paper's Table 3 laws for green density and porosity at "
+                                                     "25 MPa, and print ours beside the paper's.");
+  repro->add_option("--sweep", ro.sweep_file, "Sweep file (default: scenes/porcelain/moisture_sweep.json)");
+  repro->add_option("--out", ro.out_dir, "Output folder")->capture_default_str();
+  repro->add_option("--processes", ro.processes, "Worker processes for the sweep")->check(CLI::Range(1, 4096));
+
+  gp::SurrogateOptions xo;
+  auto* xs = app.add_subcommand("export-surrogate", "Export green density and porosity against moisture (and pressing pressure) "
+                                                    "from a moisture sweep for flowsheet simulators: surrogate.json, a Dyssol "
+                                                    "script fragment, a CSV table and a C header.");
+  xs->add_option("sweep", xo.sweep_file, "sweep.h5 of a moisture sweep")->required();
+  xs->add_option("--out", xo.out_dir, "Output folder")->required();
+  xs->add_option("--pressures", xo.pressures_Pa, "Pressing pressures to tabulate [Pa] (default: a set every run reached)")
+      ->delimiter(',');
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -82,21 +118,7 @@ int main(int argc, char** argv) {
   if (threads > 0) omp_set_num_threads(threads);
 
   try {
-    if (*plot) {
-      // The figures are drawn by the project's matplotlib script, core/plot.py (Debian's python3).
-      const std::string py = std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
-      const std::string script = std::string(gp::kSourceDir) + "/core/plot.py";
-      if (!std::filesystem::exists(script)) throw std::runtime_error("the plot script " + script + " is missing");
-      auto quote = [](const std::string& a) {
-        std::string q = "'";
-        for (char c : a) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-        return q + "'";
-      };
-      std::string cmd = py + " " + quote(script) + " " + quote(plot_file);
-      if (!plot_out.empty()) cmd += " --out " + quote(plot_out);
-      const int rc = std::system(cmd.c_str());
-      return rc == -1 ? kOther : WIFEXITED(rc) ? WEXITSTATUS(rc) : kOther;
-    }
+    if (*plot) return gp::run_plot_script(plot_file, plot_out);
     if (*sweep) return gp::run_sweep(gp::read_sweep(sweep_file), so, std::cout);  // exit code 1 when a run failed
     if (*run || *check) {
       const gp::SceneSpec spec = gp::read_scene(scene);
@@ -114,6 +136,15 @@ int main(int argc, char** argv) {
       return r.exit_code == 3 ? kUnstable : r.exit_code;
     }
     if (*bench) return gp::run_benchmark(bo, std::cout);
+    if (*fit) {
+      fo.plot = !no_plot;
+      return gp::fit_law_command(fo, std::cout);
+    }
+    if (*repro) return gp::reproduce_laws_command(ro, std::cout);
+    if (*xs) {
+      gp::export_surrogate(xo, std::cout);
+      return kOk;
+    }
     if (*gen) {
       const gp::SceneSpec spec = gp::read_scene(scene);
       if (!spec.granule || !spec.granule->generate) throw gp::SceneError(scene + ": /particles: no \"granule\" to generate\n");

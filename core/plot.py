@@ -20,6 +20,12 @@ The kind of FILE is decided by its content:
                  <stem>_table.png               every other numeric table column against the parameter
                  Runs with a nonzero exit_code are left out (a note says which).
 
+  fit JSON      from `granupress fit-law` ("kind": exponential_fit, heckel_fit, kawakita_fit) or
+                `granupress calibrate` ("kind": calibration):
+                <stem>.png                     points, fitted law, prediction bounds (and the paper's law when
+                                               given), like the paper's Fig. 7; Heckel/Kawakita lines; for a
+                                               calibration, measured and simulated curves and the objective history
+
 The paths of the PNGs written go to stdout, one a line; notes go to stderr.
 Exit codes: 0 success, 2 bad input (missing or unreadable file, neither kind, nothing to plot), 1 anything else.
 Needs matplotlib, h5py and numpy (Debian: python3-matplotlib python3-h5py python3-numpy).
@@ -697,10 +703,91 @@ def plot_sweep(path, f, out, stem):
 
 
 # ---------------------------------------------------------------------------------------------
+# Fits (granupress fit-law) and calibrations (granupress calibrate)
+
+def fit_axis_label(name, scale):
+    base, unit = split_unit(name)
+    if unit == "kg/m³" and scale == 1e-3:
+        unit = "g/cm³"
+    elif scale == 100 and unit == "":
+        unit = "%"
+    elif scale != 1:
+        unit = f"{unit} × {scale:g}".strip()
+    return f"{base} [{unit}]" if unit else base
+
+
+def plot_fit(path, j, out, stem):
+    kind = j.get("kind")
+    fig, ax = plt.subplots(figsize=(6, 4.2))
+    x, y = np.asarray(j["x"], float), np.asarray(j["y"], float)
+    if kind == "exponential_fit":
+        c, nl, ll = j["curve"], j["nonlinear"], j["loglinear"]
+        cx = np.asarray(c["x"], float)
+        level = int(round(100 * nl["level"]))
+        ax.fill_between(cx, c["lower"], c["upper"], color="C0", alpha=0.15, lw=0, label=f"{level} % prediction bounds")
+        ax.plot(cx, c["y"], "-", color="C0", lw=1.8,
+                label=f"fit: {nl['a']:.4g} exp({nl['b']:.4g} w), R² = {nl['r2']:.3f}")
+        ax.plot(cx, ll["a"] * np.exp(ll["b"] * cx), "--", color="C2", lw=1.0,
+                label=f"linear in ln y: {ll['a']:.4g} exp({ll['b']:.4g} w)")
+        if "paper" in j:
+            pa = j["paper"]
+            ax.plot(cx, pa["a"] * np.exp(pa["b"] * cx), "-", color="0.35", lw=1.2,
+                    label=f"paper (Table 3): {pa['a']:g} exp({pa['b']:g} w), R² = {pa['r2']:g}")
+        ax.plot(x, y, "o", color="C3", ms=6, label="points", zorder=5)
+        ax.set_xlabel(fit_axis_label(j["x_name"], 1))
+        ax.set_ylabel(fit_axis_label(j["y_name"], j.get("y_scale", 1)))
+        ax.set_title("y = a exp(b x): least squares on y (Levenberg-Marquardt)")
+    elif kind in ("heckel_fit", "kawakita_fit"):
+        ln = j["line_in_figure_units"]
+        lo, hi = j["window_MPa"]
+        xl = np.linspace(lo, hi, 50)
+        ax.plot(x, y, ".", color="C3", ms=4, label="run")
+        ax.plot(xl, ln["c0"] + ln["c1"] * xl, "-", color="C0", lw=1.8, label=f"line fitted in {lo:.3g}-{hi:.3g} MPa, R² = {ln['r2']:.3f}")
+        ax.set_xlabel("pressure [MPa]")
+        if kind == "heckel_fit":
+            ax.set_ylabel("ln(1/(1-D))")
+            ax.set_title(f"Heckel: yield pressure Py = {j['yield_pressure_Pa'] / 1e6:.4g} MPa")
+        else:
+            ax.set_ylabel("P/C [MPa]")
+            ax.set_title(f"Kawakita: a = {j['a']:.4g}, 1/b = {1 / j['b_per_Pa'] / 1e6:.4g} MPa")
+    elif kind == "calibration":
+        plt.close(fig)
+        fig, (ax, ax2) = plt.subplots(1, 2, figsize=(11, 4.2))
+        for k, cv in enumerate(j["curves"]):
+            colr = f"C{k % 10}"
+            ax.plot(np.asarray(cv["measured_strain"]) * 100, np.asarray(cv["measured_stress_Pa"]) / 1e6, "o", ms=3, color=colr,
+                    label=f"measured, w = {cv['moisture_percent']:g} %")
+            if cv.get("simulated_strain"):
+                ax.plot(np.asarray(cv["simulated_strain"]) * 100, np.asarray(cv["simulated_stress_Pa"]) / 1e6, "-", color=colr,
+                        label=f"simulated (best), w = {cv['moisture_percent']:g} %")
+        lo, hi = j["window"]
+        ax.axvspan(lo * 100, hi * 100, color="0.9", zorder=0, label="fitted window")
+        ax.set_xlabel("strain [%]")
+        ax.set_ylabel("stress [MPa]")
+        ax.set_title("measured and simulated pressing curves")
+        obj = np.asarray(j["history_objective"], float)
+        ax2.semilogy(np.arange(1, len(obj) + 1), obj, ".", color="C0", label="evaluation")
+        ax2.semilogy(np.arange(1, len(obj) + 1), np.minimum.accumulate(obj), "-", color="C3", label="best so far")
+        ax2.set_xlabel("evaluation")
+        ax2.set_ylabel("objective (RMS relative stress error)")
+        ax2.set_title("objective history")
+        ax2.legend(loc="best")
+    else:
+        plt.close(fig)
+        fail(f"{path}: a JSON file, but not a fit or calibration from granupress (kind {kind!r})")
+    ax.legend(loc="best")
+    fig.tight_layout()
+    dest = os.path.join(out, stem + ".png")
+    fig.savefig(dest)
+    plt.close(fig)
+    return [dest]
+
+
+# ---------------------------------------------------------------------------------------------
 
 def main(argv=None):
     ap = argparse.ArgumentParser(prog=PROG, description="Plot a granupress results.h5 or sweep.h5 as PNG files.")
-    ap.add_argument("file", help="results.h5 of a run or sweep.h5 of a sweep")
+    ap.add_argument("file", help="results.h5 of a run, sweep.h5 of a sweep, or a fit/calibration JSON")
     ap.add_argument("--out", help="folder for the PNG files (default: the folder of FILE)")
     a = ap.parse_args(argv)
     path = a.file
@@ -714,14 +801,28 @@ def main(argv=None):
         is_h5 = h5py.is_hdf5(path)
     except OSError as e:
         fail(f"{path}: cannot be read ({e})")
-    if not is_h5:
-        fail(f"{path}: not an HDF5 file (expected a run's results.h5 or a sweep's sweep.h5)")
     out = a.out or os.path.dirname(os.path.abspath(path))
     try:
         os.makedirs(out, exist_ok=True)
     except OSError as e:
         fail(f"{out}: cannot create the output folder ({e})")
     stem = os.path.splitext(os.path.basename(path))[0]
+    if not is_h5:
+        import json
+        try:
+            with open(path) as fj:
+                j = json.load(fj)
+        except (ValueError, OSError):
+            fail(f"{path}: neither an HDF5 file (a run's results.h5 or a sweep's sweep.h5) nor a fit JSON")
+        if not isinstance(j, dict) or "kind" not in j:
+            fail(f"{path}: a JSON file without \"kind\": not a fit or calibration from granupress")
+        try:
+            written = plot_fit(path, j, out, stem)
+        except (KeyError, TypeError, ValueError) as e:
+            fail(f"{path}: a {j.get('kind')} file with a missing or malformed field ({e})")
+        for p in written:
+            print(p)
+        return 0
     try:
         f = h5py.File(path, "r")
     except OSError as e:

@@ -70,7 +70,18 @@ inline Rotation bond_rotation(const Vec3& a, const Vec3& b, double t) {
   const Vec3 axis = cross(a, b);
   const double s = norm(axis), c = dot(a, b);
   const Rotation turn = s < 1e-300 ? Rotation::about({1, 0, 0}, 1, 0) : Rotation::about(axis / s, c, s);
-  return turn.then(Rotation::about(b, std::cos(t), std::sin(t)));
+  // The spin per step is tiny (|w dt| ~ 1e-6 rad): a Taylor series to t^6 / t^7 is exact to round-off
+  // below 1e-2 rad (truncation < t^8/40320 = 2.5e-21) and skips the libm call, 7 % of a paper-scale step.
+  double cs, sn;
+  if (std::abs(t) < 1e-2) {
+    const double t2 = t * t;
+    cs = 1 - t2 * (1.0 / 2 - t2 * (1.0 / 24 - t2 * (1.0 / 720)));
+    sn = t * (1 - t2 * (1.0 / 6 - t2 * (1.0 / 120 - t2 * (1.0 / 5040))));
+  } else {
+    cs = std::cos(t);
+    sn = std::sin(t);
+  }
+  return turn.then(Rotation::about(b, cs, sn));
 }
 
 // Rotates v about unit axis n by angle t.

@@ -1,0 +1,300 @@
+#include "core/FitCommand.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <sstream>
+#include <stdexcept>
+
+#include <hdf5.h>
+
+#include "Version.hpp"
+#include "core/FitLaw.hpp"
+#include "core/Hdf5.hpp"
+#include "core/JsonReader.hpp"
+#include "core/PlotScript.hpp"
+#include "core/Sweep.hpp"
+
+namespace gp {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// The porcelain paper (seed 002), Table 3: y = a exp(b w), w in wt.%, at 25 MPa.
+struct PaperLaw {
+  const char* name;
+  double a, b, r2;
+};
+constexpr PaperLaw kPaperDensity{"green density [g/cm³]", 1.692, 0.02107, 0.97};
+constexpr PaperLaw kPaperPorosity{"porosity [%]", 39.11, -0.06025, 0.90};
+
+json fit_json(const ExpFit& f) {
+  return {{"a", f.a},     {"b", f.b},         {"se_a", f.se_a}, {"se_b", f.se_b},   {"cov_ab", f.cov_ab},
+          {"s", f.s},     {"r2", f.r2},       {"sse", f.sse},   {"n", f.n},         {"dof", f.dof},
+          {"level", f.level}, {"t", f.t},     {"iterations", f.iterations}};
+}
+
+std::string fmt(double v, int digits = 4) {
+  std::ostringstream s;
+  s << std::setprecision(digits) << v;
+  return s.str();
+}
+
+std::string safe_stem(const std::string& name) {
+  std::string s;
+  for (char c : name) s += std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '.' ? c : '_';
+  return s;
+}
+
+void write_text(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream f(tmp);
+    f << text;
+    if (!f.flush()) throw std::runtime_error("cannot write " + tmp);
+  }
+  fs::rename(tmp, path);  // never a half-written file under the final name
+}
+
+std::string out_folder(const FitLawOptions& o) {
+  std::string d = o.out_dir.empty() ? fs::path(o.input).parent_path().string() : o.out_dir;
+  if (d.empty()) d = ".";
+  fs::create_directories(d);
+  return d;
+}
+
+void print_exp(std::ostream& out, const char* label, const ExpFit& f) {
+  out << "  " << std::left << std::setw(28) << label << "a = " << fmt(f.a, 6) << " ± " << fmt(f.se_a, 3) << "   b = " << fmt(f.b, 6)
+      << " ± " << fmt(f.se_b, 3) << "   R² = " << fmt(f.r2, 4) << "   s = " << fmt(f.s, 3) << "\n";
+}
+
+// The exponential law on points, with the figure's JSON (points, fit, bounds, the cross-check).
+// Returns the least-squares fit.
+ExpFit fit_exponential_points(const Points& p, const FitLawOptions& o, std::ostream& out, const PaperLaw* paper = nullptr) {
+  std::vector<double> y = p.y;
+  for (double& v : y) v *= o.scale;
+  ExpFit nl, ll;
+  try {
+    nl = fit_exponential(p.x, y, o.level);
+    ll = fit_exponential_loglinear(p.x, y, o.level);
+  } catch (const std::invalid_argument& e) {
+    throw SceneError(p.source + ": " + p.y_name + " against " + p.x_name + ": " + e.what() + "\n");
+  }
+  out << "fit      y = a exp(b x), y = " << p.y_name << (o.scale != 1 ? " x " + fmt(o.scale) : "") << ", x = " << p.x_name
+      << ", " << nl.n << " points from " << p.source;
+  if (p.skipped) out << " (" << p.skipped << " failed or incomplete runs left out)";
+  out << "\n";
+  print_exp(out, "least squares on y (LM):", nl);
+  print_exp(out, "linear in ln y (check):", ll);
+  if (paper) {
+    out << "  " << std::left << std::setw(28) << "paper, Table 3:" << "a = " << paper->a << "   b = " << paper->b
+        << "   R² = " << paper->r2 << "\n";
+  }
+  out << "  " << int(std::lround(100 * o.level)) << " % prediction bounds: y(x) ± t s_pred(x), t = " << fmt(nl.t, 4) << " ("
+      << nl.dof << " degrees of freedom)\n";
+
+  const auto [xlo, xhi] = std::minmax_element(p.x.begin(), p.x.end());
+  json curve = json::object();
+  std::vector<double> cx, cy, lo, hi;
+  for (int k = 0; k <= 100; ++k) {
+    const double x = *xlo + (*xhi - *xlo) * k / 100.0;
+    cx.push_back(x);
+    cy.push_back(nl.predict(x));
+    lo.push_back(nl.predict(x) - nl.prediction_halfwidth(x));
+    hi.push_back(nl.predict(x) + nl.prediction_halfwidth(x));
+  }
+  json j = {{"kind", "exponential_fit"},
+            {"law", "y = a exp(b x)"},
+            {"source", p.source},
+            {"x_name", p.x_name},
+            {"y_name", p.y_name},
+            {"y_scale", o.scale},
+            {"x", p.x},
+            {"y", y},
+            {"nonlinear", fit_json(nl)},
+            {"loglinear", fit_json(ll)},
+            {"curve", {{"x", cx}, {"y", cy}, {"lower", lo}, {"upper", hi}}},
+            {"granupress_version", kVersion},
+            {"git_commit", kGitCommit}};
+  if (paper) j["paper"] = {{"a", paper->a}, {"b", paper->b}, {"r2", paper->r2}, {"source", "seed 002, Table 3"}};
+  const std::string dir = out_folder(o);
+  const std::string path = dir + "/fit_" + safe_stem(p.y_name) + ".json";
+  write_text(path, j.dump(1) + "\n");
+  out << "  written " << path << "\n";
+  if (o.plot && run_plot_script(path, dir) != 0) out << "  note: the figure was not drawn (see the plot script's message)\n";
+  return nl;
+}
+
+// A run's loading curve: stress, relative density (1 - porosity) and strain while pressing, up to
+// the peak stress.
+struct LoadingCurve {
+  std::vector<double> stress, relative_density, strain;
+};
+
+LoadingCurve read_loading_curve(const std::string& file) {
+  hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (f < 0) throw SceneError(file + ": not a readable HDF5 file\n");
+  LoadingCurve c;
+  try {
+    for (const char* col : {"/series/stress_Pa", "/series/porosity", "/series/strain", "/series/phase"})
+      if (!h5::exists(f, col))
+        throw SceneError(file + ": no " + col + ": Heckel and Kawakita need a die-pressing run's results.h5\n");
+    const auto s = h5::read_dataset(f, "/series/stress_Pa"), por = h5::read_dataset(f, "/series/porosity"),
+               e = h5::read_dataset(f, "/series/strain"), ph = h5::read_dataset(f, "/series/phase");
+    std::size_t peak = 0;
+    for (std::size_t k = 0; k < s.size(); ++k)
+      if (ph[k] == 1 && (peak == 0 || s[k] > s[peak])) peak = k;
+    for (std::size_t k = 0; k <= peak && k < s.size(); ++k)
+      if (ph[k] == 1 && std::isfinite(s[k]) && std::isfinite(por[k])) {
+        c.stress.push_back(s[k]);
+        c.relative_density.push_back(1 - por[k]);
+        c.strain.push_back(e[k]);
+      }
+  } catch (...) {
+    H5Fclose(f);
+    throw;
+  }
+  H5Fclose(f);
+  if (c.stress.size() < 3) throw SceneError(file + ": fewer than 3 points while pressing\n");
+  return c;
+}
+
+json line_json(const LineFit& l) {
+  return {{"c0", l.c0}, {"c1", l.c1}, {"se_c0", l.se_c0}, {"se_c1", l.se_c1}, {"r2", l.r2}, {"n", l.n}};
+}
+
+int fit_compaction_law(const FitLawOptions& o, std::ostream& out) {
+  const LoadingCurve c = read_loading_curve(o.input);
+  const double peak = *std::max_element(c.stress.begin(), c.stress.end());
+  const double p_min = o.p_min_Pa >= 0 ? o.p_min_Pa : 0.1 * peak, p_max = o.p_max_Pa > 0 ? o.p_max_Pa : peak;
+  json j = {{"source", o.input}, {"granupress_version", kVersion}, {"git_commit", kGitCommit}};
+  std::vector<double> xs, ys;
+  LineFit line;
+  try {
+    if (o.law == "heckel") {
+      const HeckelFit h = fit_heckel(c.stress, c.relative_density, p_min, p_max);
+      line = h.line;
+      out << "fit      Heckel ln(1/(1-D)) = K P + A on " << o.input << ", " << h.line.n << " points, P from " << fmt(h.p_min / 1e6)
+          << " to " << fmt(h.p_max / 1e6) << " MPa\n  K = " << fmt(h.line.c1 * 1e6) << " ± " << fmt(h.line.se_c1 * 1e6, 3)
+          << " 1/MPa, A = " << fmt(h.line.c0) << ", yield pressure Py = 1/K = " << fmt(h.yield_pressure_Pa / 1e6)
+          << " MPa, R² = " << fmt(h.line.r2) << "\n";
+      j["kind"] = "heckel_fit";
+      j["yield_pressure_Pa"] = h.yield_pressure_Pa;
+      j["x_name"] = "pressure_MPa";
+      j["y_name"] = "ln(1/(1-D))";
+      for (std::size_t k = 0; k < c.stress.size(); ++k)
+        if (c.relative_density[k] > 0 && c.relative_density[k] < 1) {
+          xs.push_back(c.stress[k] / 1e6);
+          ys.push_back(std::log(1 / (1 - c.relative_density[k])));
+        }
+    } else {
+      const KawakitaFit k = fit_kawakita(c.stress, c.strain, p_min, p_max);
+      line = k.line;
+      out << "fit      Kawakita P/C = P/a + 1/(a b) on " << o.input << ", " << k.line.n << " points, P from " << fmt(k.p_min / 1e6)
+          << " to " << fmt(k.p_max / 1e6) << " MPa\n  a = " << fmt(k.a) << " (limiting volume reduction), 1/b = "
+          << fmt(1 / k.b_per_Pa / 1e6) << " MPa, R² = " << fmt(k.line.r2) << "\n";
+      j["kind"] = "kawakita_fit";
+      j["a"] = k.a;
+      j["b_per_Pa"] = k.b_per_Pa;
+      j["x_name"] = "pressure_MPa";
+      j["y_name"] = "P/C [MPa]";
+      for (std::size_t q = 0; q < c.stress.size(); ++q)
+        if (c.strain[q] > 0 && c.stress[q] > 0) {
+          xs.push_back(c.stress[q] / 1e6);
+          ys.push_back(c.stress[q] / c.strain[q] / 1e6);
+        }
+      // The line is fitted in Pa; the figure shows MPa on both axes: P/C [MPa] = c1 P[MPa] + c0/1e6.
+      line.c0 /= 1e6;
+    }
+  } catch (const std::invalid_argument& e) {
+    throw SceneError(o.input + ": " + o.law + ": " + e.what() + "\n");
+  }
+  if (o.law == "heckel") line.c1 *= 1e6;  // per MPa on the figure's axis
+  j["line_in_figure_units"] = line_json(line);
+  j["window_MPa"] = {p_min / 1e6, p_max / 1e6};
+  j["x"] = xs;
+  j["y"] = ys;
+  const std::string dir = out_folder(o);
+  const std::string path = dir + "/fit_" + o.law + ".json";
+  write_text(path, j.dump(1) + "\n");
+  out << "  written " << path << "\n";
+  if (o.plot && run_plot_script(path, dir) != 0) out << "  note: the figure was not drawn (see the plot script's message)\n";
+  return 0;
+}
+
+}  // namespace
+
+int fit_law_command(const FitLawOptions& o, std::ostream& out) {
+  if (o.law == "heckel" || o.law == "kawakita") return fit_compaction_law(o, out);
+  if (o.law != "exponential") throw SceneError("--law " + o.law + ": allowed exponential, heckel, kawakita\n");
+  if (!(o.level > 0 && o.level < 1)) throw SceneError("--level " + fmt(o.level) + ": allowed (0, 1), e.g. 0.9\n");
+  if (!(o.scale > 0) || !std::isfinite(o.scale)) throw SceneError("--scale " + fmt(o.scale) + ": must be a positive number\n");
+  Points p;
+  try {
+    p = read_points(o.input, o.x, o.y);
+  } catch (const std::invalid_argument& e) {
+    throw SceneError(std::string(e.what()) + "\n");
+  }
+  fit_exponential_points(p, o, out);
+  return 0;
+}
+
+int reproduce_laws_command(const ReproduceLawsOptions& o, std::ostream& out) {
+  const std::string sweep_file =
+      o.sweep_file.empty() ? std::string(kSourceDir) + "/scenes/porcelain/moisture_sweep.json" : o.sweep_file;
+  const SweepSpec spec = read_sweep(sweep_file);
+  const std::string h5 = o.out_dir + "/sweep.h5";
+  bool reuse = false;
+  if (fs::exists(h5)) {
+    hid_t f = H5Fopen(h5.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+    if (f >= 0) {
+      reuse = h5::read_attr(f, "sweep_json") == spec.text && h5::read_attr(f, "base_scene_json") == spec.base_text;
+      H5Fclose(f);
+    }
+  }
+  if (reuse) {
+    out << "reproduce-laws: " << h5 << " was made by this sweep file and base scene: fitting it (delete it to run again)\n";
+  } else {
+    out << "reproduce-laws: running " << sweep_file << " into " << o.out_dir << "\n";
+    SweepOptions so;
+    so.out_dir = o.out_dir;
+    so.processes = o.processes;
+    const int rc = run_sweep(spec, so, out);
+    if (rc == 2) return rc;
+    if (rc != 0) out << "reproduce-laws: some runs failed; fitting the others\n";
+  }
+  FitLawOptions fo;
+  fo.input = h5;
+  fo.out_dir = o.out_dir;
+  fo.plot = o.plot;
+  fo.x = "moisture_percent";
+  fo.y = "green_density_wet_at_25MPa_kg_m3";
+  fo.scale = 1e-3;  // g/cm³, as the paper
+  const ExpFit d = fit_exponential_points(read_points(h5, fo.x, fo.y), fo, out, &kPaperDensity);
+  FitLawOptions fp = fo;
+  fp.y = "porosity_at_25MPa";
+  fp.scale = 100;  // %, as the paper
+  const ExpFit q = fit_exponential_points(read_points(h5, fp.x, fp.y), fp, out, &kPaperPorosity);
+  std::ostringstream t;
+  t << "law,source,a,se_a,b,se_b,r2,points\n";
+  t << "green_density_g_cm3,granupress," << d.a << "," << d.se_a << "," << d.b << "," << d.se_b << "," << d.r2 << "," << d.n << "\n";
+  t << "green_density_g_cm3,paper," << kPaperDensity.a << ",," << kPaperDensity.b << ",," << kPaperDensity.r2 << ",\n";
+  t << "porosity_percent,granupress," << q.a << "," << q.se_a << "," << q.b << "," << q.se_b << "," << q.r2 << "," << q.n << "\n";
+  t << "porosity_percent,paper," << kPaperPorosity.a << ",," << kPaperPorosity.b << ",," << kPaperPorosity.r2 << ",\n";
+  write_text(o.out_dir + "/laws.csv", t.str());
+
+  out << "\n| law (at 25 MPa) | | a | b | R² |\n|---|---|---|---|---|\n";
+  out << "| green density [g/cm³] | granupress | " << fmt(d.a) << " ± " << fmt(d.se_a, 2) << " | " << fmt(d.b) << " ± "
+      << fmt(d.se_b, 2) << " | " << fmt(d.r2, 3) << " |\n";
+  out << "| | paper (Table 3) | " << kPaperDensity.a << " | " << kPaperDensity.b << " | " << kPaperDensity.r2 << " |\n";
+  out << "| porosity [%] | granupress | " << fmt(q.a) << " ± " << fmt(q.se_a, 2) << " | " << fmt(q.b) << " ± " << fmt(q.se_b, 2)
+      << " | " << fmt(q.r2, 3) << " |\n";
+  out << "| | paper (Table 3) | " << kPaperPorosity.a << " | " << kPaperPorosity.b << " | " << kPaperPorosity.r2 << " |\n";
+  out << "written " << o.out_dir << "/laws.csv\n";
+  return 0;
+}
+
+}  // namespace gp
