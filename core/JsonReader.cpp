@@ -233,6 +233,21 @@ std::vector<std::string> JsonObject::strings(const std::string& key, std::size_t
   return out;
 }
 
+std::vector<std::string> JsonObject::string_array(const std::string& key, std::size_t min_count) {
+  std::vector<std::string> out;
+  const json* v = get(key);
+  if (!v) return out;
+  if (!v->is_array() || v->size() < min_count) {
+    d_->error(sub(key), "found " + show(*v) + ", allowed: an array of at least " + std::to_string(min_count) + " strings");
+    return out;
+  }
+  for (std::size_t i = 0; i < v->size(); ++i) {
+    if (!(*v)[i].is_string()) d_->error(sub(key) + "/" + std::to_string(i), "found " + show((*v)[i]) + ", allowed: a string");
+    else out.push_back((*v)[i].get<std::string>());
+  }
+  return out;
+}
+
 std::optional<JsonObject> JsonObject::object(const std::string& key, bool required) {
   const json* v = get(key);
   if (!v) {

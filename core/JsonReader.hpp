@@ -59,6 +59,8 @@ class JsonObject {
   // Array of objects; an empty optional when absent (or an error when required).
   std::vector<JsonObject> objects(const std::string& key, bool required = false, std::size_t min_count = 0);
   std::vector<std::string> strings(const std::string& key, std::size_t count);
+  // An array of at least min_count strings; empty when absent.
+  std::vector<std::string> string_array(const std::string& key, std::size_t min_count);
 
   // Reports keys that were never read, with a suggestion. Call after reading everything.
   void finish();

@@ -58,6 +58,8 @@ std::string read_text(const std::string& path, bool& ok) {
   return ss.str();
 }
 
+}  // namespace
+
 // Where a pointer leaves the base scene: "" when it may be written there (an existing value, or a
 // new last key of an existing object), else what is missing.
 std::string pointer_problem(const json& base, const std::string& base_file, const json::json_pointer& ptr) {
@@ -89,6 +91,8 @@ std::string pointer_problem(const json& base, const std::string& base_file, cons
   }
   return "";
 }
+
+namespace {
 
 std::string value_text(const json& v) { return v.is_string() ? v.get<std::string>() : v.dump(); }
 

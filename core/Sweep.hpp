@@ -31,6 +31,10 @@ struct SweepSpec {
 // Throws SceneError listing every problem ("file: /json/path: found ...; allowed ...").
 SweepSpec read_sweep(const std::string& path);
 
+// Where a JSON pointer leaves the base scene: "" when it may be written there (an existing value,
+// or a new last key of an existing object), else what is missing (for error messages).
+std::string pointer_problem(const json& base, const std::string& base_file, const json::json_pointer& ptr);
+
 // The base scene with run k's values put in.
 json scene_of_run(const SweepSpec& s, std::size_t k);
 

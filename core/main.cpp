@@ -7,6 +7,7 @@
 
 #include "Version.hpp"
 #include "core/Benchmark.hpp"
+#include "core/Calibration.hpp"
 #include "core/FitCommand.hpp"
 #include "core/JsonReader.hpp"
 #include "core/PlotScript.hpp"
@@ -110,6 +111,18 @@ int main(int argc, char** argv) {
   xs->add_option("--pressures", xo.pressures_Pa, "Pressing pressures to tabulate [Pa] (default: a set every run reached)")
       ->delimiter(',');
 
+  std::string calib_file;
+  gp::CalibrationOptions co;
+  auto* calib = app.add_subcommand("calibrate", "Fit bond and friction parameters of a base scene to measured stress-strain "
+                                                "curves (NLopt BOBYQA over full runs, each curve's runs in parallel); every "
+                                                "evaluation is logged in OUT/calibration.h5, and running again resumes.");
+  calib->add_option("calibration", calib_file, "Calibration file (JSON)")->required();
+  calib->add_option("--out", co.out_dir, "Output folder (calibration.h5, calibration.json, calibration.png)")->required();
+  calib->add_option("--processes", co.processes, "Worker processes (default: cores / threads_per_run)")->check(CLI::Range(1, 4096));
+  calib->add_option("--max-evaluations", co.max_evaluations, "Stop after this many evaluations (overrides the file; resume later)")
+      ->check(CLI::Range(1, 100000));
+  calib->add_flag("--no-plot", [&co](std::int64_t) { co.plot = false; }, "Do not draw the PNG");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -140,6 +153,7 @@ int main(int argc, char** argv) {
       fo.plot = !no_plot;
       return gp::fit_law_command(fo, std::cout);
     }
+    if (*calib) return gp::run_calibration(gp::read_calibration(calib_file), co, std::cout);
     if (*repro) return gp::reproduce_laws_command(ro, std::cout);
     if (*xs) {
       gp::export_surrogate(xo, std::cout);

@@ -719,7 +719,8 @@ def fit_axis_label(name, scale):
 def plot_fit(path, j, out, stem):
     kind = j.get("kind")
     fig, ax = plt.subplots(figsize=(6, 4.2))
-    x, y = np.asarray(j["x"], float), np.asarray(j["y"], float)
+    if kind != "calibration":
+        x, y = np.asarray(j["x"], float), np.asarray(j["y"], float)
     if kind == "exponential_fit":
         c, nl, ll = j["curve"], j["nonlinear"], j["loglinear"]
         cx = np.asarray(c["x"], float)

@@ -18,7 +18,7 @@ gp_test(test_core core/test_neighbor_list.cpp core/test_bed_physics.cpp core/tes
 gp_test(test_scenes scenes/test_scene_validation.cpp)
 gp_test(test_porcelain scenes/test_porcelain_pressing.cpp)
 gp_test(test_sweep core/test_sweep.cpp)
-gp_test(test_fit core/test_fit_law.cpp)
+gp_test(test_fit core/test_fit_law.cpp core/test_calibration.cpp)
 gp_test(test_generators generators/test_granule_packing.cpp generators/test_bond_generator.cpp generators/test_granule_template.cpp
   generators/test_granule_placement.cpp)
 

@@ -1,0 +1,144 @@
+// Calibration (core/Calibration): the objective is the RMS relative stress error in the window;
+// identifiability: a curve made by granupress itself at a known bond yield strength is calibrated
+// from another start and the known value comes back; an interrupted calibration resumes from its
+// log without rerunning what was done; bad calibration files are refused naming file and field.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "core/Calibration.hpp"
+#include "core/JsonReader.hpp"
+
+using namespace gp;
+using Catch::Matchers::Contains;
+
+namespace {
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+int sh(const std::string& cmd) { return WEXITSTATUS(std::system(cmd.c_str())); }
+
+}  // namespace
+
+TEST_CASE("Calibration objective: zero on the measured curve, the relative error when scaled, 1 where not reached",
+          "[calibration]") {
+  MeasuredCurve m;
+  for (int k = 0; k <= 20; ++k) {
+    m.strain.push_back(0.02 * k);
+    m.stress_Pa.push_back(1e5 + 1e7 * (0.02 * k) * (0.02 * k));
+  }
+  double w = 0;
+  CHECK(curve_objective(m.strain, m.stress_Pa, m, 0.15, 0.35, w) == Approx(0).margin(1e-20));
+  CHECK(w == 10);  // strains 0.16 ... 0.34
+  std::vector<double> scaled = m.stress_Pa;
+  for (double& s : scaled) s *= 1.1;
+  w = 0;
+  const double sum = curve_objective(m.strain, scaled, m, 0.15, 0.35, w);
+  CHECK(std::sqrt(sum / w) == Approx(0.1).epsilon(1e-12));
+  // A simulation that stopped at 25 % strain: the 5 points beyond count as error 1 each.
+  std::vector<double> e_short(m.strain.begin(), m.strain.begin() + 13), s_short(m.stress_Pa.begin(), m.stress_Pa.begin() + 13);
+  w = 0;
+  CHECK(curve_objective(e_short, s_short, m, 0.15, 0.35, w) == Approx(5).epsilon(1e-12));
+}
+
+TEST_CASE("Calibration: bad files are refused naming the file, the field and the allowed range", "[calibration]") {
+  const std::string dir = "/tmp/gp_test_calib_bad";
+  std::filesystem::create_directories(dir);
+  {
+    std::ofstream f(dir + "/curve.csv");
+    f << "strain,stress_Pa\n0.1,1e5\n0.2,2e5\n0.3,3e5\n";
+  }
+  const std::string base = std::filesystem::absolute("scenes/porcelain/calibration_base.json").string();
+  {
+    std::ofstream f(dir + "/bad.json");
+    f << R"({"base_scene": ")" << base << R"(",
+      "parameters": [{"path": "/bond_materials/0/no_such/x", "min": 1, "max": 0.5},
+                     {"path": "/bond_materials/0/yield_strength_Pa", "min": 0, "max": 1e7, "scale": "log"}],
+      "curves": [{"file": "curve.csv", "moisture_percent": 150}],
+      "window": [0.4, 0.2]})";
+  }
+  try {
+    read_calibration(dir + "/bad.json");
+    FAIL("no error");
+  } catch (const SceneError& e) {
+    const std::string m = e.what();
+    CHECK_THAT(m, Contains(dir + "/bad.json: /parameters/0: min 1 is not below max 0.5"));
+    CHECK_THAT(m, Contains("/bond_materials/0/no_such/x"));
+    CHECK_THAT(m, Contains("/parameters/1/scale: \"log\" needs min > 0"));
+    CHECK_THAT(m, Contains("/curves/0/moisture_percent"));
+    CHECK_THAT(m, Contains("/window"));
+  }
+}
+
+TEST_CASE("Calibration recovers a known bond yield strength from a curve of its own, and resumes from its log",
+          "[calibration][cli]") {
+  const char* bin = std::getenv("GRANUPRESS_BIN");
+  REQUIRE(bin != nullptr);
+  const std::string dir = "/tmp/gp_test_calib";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const std::string base = std::filesystem::absolute("scenes/porcelain/calibration_base.json").string();
+
+  // The "measured" curve: the base scene at its own yield strength, 2 MPa.
+  REQUIRE(sh(std::string(bin) + " run " + base + " --out " + dir + "/truth --threads 1 --quiet > " + dir + "/truth.log 2>&1") == 0);
+  {
+    std::ifstream in(dir + "/truth/series.csv");
+    std::string line;
+    std::getline(in, line);
+    std::vector<std::string> head;
+    std::stringstream hs(line);
+    for (std::string c; std::getline(hs, c, ',');) head.push_back(c);
+    const auto col = [&](const std::string& n) { return std::size_t(std::find(head.begin(), head.end(), n) - head.begin()); };
+    const std::size_t ce = col("strain"), cs = col("stress_Pa"), cp = col("phase");
+    REQUIRE(ce < head.size());
+    std::ofstream out(dir + "/measured.csv");
+    out << "strain,stress_Pa\n";
+    while (std::getline(in, line)) {
+      std::vector<std::string> cells;
+      std::stringstream ls(line);
+      for (std::string c; std::getline(ls, c, ',');) cells.push_back(c);
+      if (cells.size() != head.size() || cells[cp] != "1") continue;
+      if (std::stod(cells[ce]) >= 0.18) out << cells[ce] << "," << cells[cs] << "\n";
+    }
+  }
+  {
+    std::ofstream f(dir + "/calib.json");
+    f << R"({"base_scene": ")" << base << R"(",
+      "parameters": [{"name": "bond yield strength [Pa]", "path": "/bond_materials/0/yield_strength_Pa",
+                      "min": 3e5, "max": 1e7, "start": 8e5, "scale": "log"}],
+      "curves": [{"file": "measured.csv"}],
+      "window": [0.2, 0.35], "max_evaluations": 30, "x_tolerance": 1e-3})";
+  }
+  const std::string calib = std::string(bin) + " calibrate " + dir + "/calib.json --out " + dir + "/cal --processes 2 --no-plot";
+  // Interrupted after 4 evaluations ...
+  CHECK(sh(calib + " --max-evaluations 4 > " + dir + "/first.log 2>&1") == 1);
+  CHECK_THAT(slurp(dir + "/first.log"), Contains("stopped at the evaluation limit"));
+  // ... and resumed: the 4 come from the log, the rest run.
+  const int rc = sh(calib + " > " + dir + "/second.log 2>&1");
+  const std::string second = slurp(dir + "/second.log");
+  INFO(second);
+  REQUIRE(rc == 0);
+  CHECK_THAT(second, Contains("resuming: 4 evaluations"));
+  const auto line_of = [&](int n) {
+    const std::size_t p = second.find("[calibrate] evaluation " + std::to_string(n) + ":");
+    return p == std::string::npos ? std::string() : second.substr(p, second.find('\n', p) - p);
+  };
+  for (int n = 1; n <= 4; ++n) CHECK_THAT(line_of(n), Contains("[from the log]"));
+  CHECK_THAT(line_of(5), Contains("wall") && !Contains("[from the log]"));
+  const json result = json::parse(slurp(dir + "/cal/calibration.json"));
+  const double best = result["parameters"][0]["best"].get<double>();
+  // Stated tolerance: 5 % (the run is deterministic, so the objective is exactly 0 at 2 MPa; the
+  // optimizer stops within x_tolerance of the scaled range, 1e-3 x ln(1e7/3e5) = 0.35 % in x).
+  CHECK(best == Approx(2e6).epsilon(0.05));
+  CHECK(result["best_objective"].get<double>() < 0.02);
+  CHECK(result["parameters"][0].contains("sensitivity"));
+}
