@@ -224,6 +224,9 @@ class Calibrator {
   Calibrator(const CalibrationSpec& s, const CalibrationOptions& o, std::ostream& out) : s_(s), o_(o), out_(out) {
     log_path_ = o.out_dir + "/calibration.h5";
   }
+  // Under mpirun every rank runs the same optimizer (same points, same outcomes read from the
+  // shared folder); rank 0 alone prints and writes.
+  bool lead() const { return sweep_rank() == 0; }
 
   // Earlier evaluations of the same calibration (same file text and base scene), for resuming.
   void load_log() {
@@ -259,7 +262,7 @@ class Calibrator {
       throw;
     }
     H5Fclose(f);
-    if (!log_.empty())
+ if (!log_.empty())
       out_ << "calibrate: resuming: " << log_.size() << " evaluations in " << log_path_ << " are reused, not rerun\n";
   }
 
@@ -359,9 +362,12 @@ class Calibrator {
       log_.push_back(e);
       result.push_back(e);
     }
-    std::error_code ec;
-    fs::remove_all(dir, ec);  // the log holds what the objective needs; the runs' files would fill the disk
-    write_log();
+    sweep_barrier();  // every rank has read the outcomes
+    if (lead()) {
+      std::error_code ec;
+      fs::remove_all(dir, ec);  // the log holds what the objective needs; the runs' files would fill the disk
+      write_log();
+    }
     return result;
   }
 
@@ -447,8 +453,13 @@ double nlopt_objective(const std::vector<double>& u, std::vector<double>& grad, 
 
 }  // namespace
 
-int run_calibration(const CalibrationSpec& s, const CalibrationOptions& o, std::ostream& out) {
+int run_calibration(const CalibrationSpec& s, const CalibrationOptions& o, std::ostream& all_out) {
+  if (sweep_ranks() > 0 && o.processes > 0)
+    throw SceneError("--processes does not go with mpirun: under mpirun each evaluation's runs are spread over the " +
+                     std::to_string(sweep_ranks()) + " MPI ranks\n");
   fs::create_directories(o.out_dir);
+  std::ostringstream elsewhere;  // what ranks other than 0 would print
+  std::ostream& out = sweep_rank() == 0 ? all_out : elsewhere;
   Calibrator cal(s, o, out);
   cal.load_log();
   const std::size_t P = s.parameters.size();
@@ -553,6 +564,7 @@ int run_calibration(const CalibrationSpec& s, const CalibrationOptions& o, std::
     }
     j["curves"].push_back(cj);
   }
+  if (!cal.lead()) return finished ? 0 : 1;
   const std::string path = o.out_dir + "/calibration.json";
   {
     std::ofstream f(path + ".tmp");

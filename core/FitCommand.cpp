@@ -288,10 +288,10 @@ int reproduce_laws_command(const ReproduceLawsOptions& o, std::ostream& out) {
 
   out << "\n| law (at 25 MPa) | | a | b | R² |\n|---|---|---|---|---|\n";
   out << "| green density [g/cm³] | granupress | " << fmt(d.a) << " ± " << fmt(d.se_a, 2) << " | " << fmt(d.b) << " ± "
-      << fmt(d.se_b, 2) << " | " << fmt(d.r2, 3) << " |\n";
+      << fmt(d.se_b, 2) << " | " << fmt(d.r2, 4) << " |\n";
   out << "| | paper (Table 3) | " << kPaperDensity.a << " | " << kPaperDensity.b << " | " << kPaperDensity.r2 << " |\n";
   out << "| porosity [%] | granupress | " << fmt(q.a) << " ± " << fmt(q.se_a, 2) << " | " << fmt(q.b) << " ± " << fmt(q.se_b, 2)
-      << " | " << fmt(q.r2, 3) << " |\n";
+      << " | " << fmt(q.r2, 4) << " |\n";
   out << "| | paper (Table 3) | " << kPaperPorosity.a << " | " << kPaperPorosity.b << " | " << kPaperPorosity.r2 << " |\n";
   out << "written " << o.out_dir << "/laws.csv\n";
   return 0;

@@ -1,6 +1,8 @@
 #include "core/PlotScript.hpp"
 
+#include <cstdio>
 #include <cstdlib>
+#include <iostream>
 #include <filesystem>
 #include <stdexcept>
 
@@ -21,6 +23,8 @@ int run_plot_script(const std::string& file, const std::string& out_dir) {
   };
   std::string cmd = py + " " + quote(script) + " " + quote(file);
   if (!out_dir.empty()) cmd += " --out " + quote(out_dir);
+  std::cout.flush();  // the script's lines come after ours
+  std::fflush(nullptr);
   const int rc = std::system(cmd.c_str());
   return rc == -1 ? 1 : WIFEXITED(rc) ? WEXITSTATUS(rc) : 1;
 }

@@ -365,10 +365,23 @@ void wait_politely(MPI_Request& req) {
   }
 }
 
-int run_mpi(const SweepSpec& s, const SweepOptions& opt, std::ostream& out) {
-  const auto t0 = std::chrono::steady_clock::now();
+// MPI starts once per process and ends at exit, so a calibration can run many sweeps.
+void ensure_mpi() {
+  int started = 0;
+  MPI_Initialized(&started);
+  if (started) return;
   int provided = 0;
   MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided);  // OpenMP threads, MPI from the main thread only
+  std::atexit([] {
+    int ended = 0;
+    MPI_Finalized(&ended);
+    if (!ended) MPI_Finalize();
+  });
+}
+
+int run_mpi(const SweepSpec& s, const SweepOptions& opt, std::ostream& out) {
+  const auto t0 = std::chrono::steady_clock::now();
+  ensure_mpi();
   int rank = 0, size = 1;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
   MPI_Comm_size(MPI_COMM_WORLD, &size);
@@ -422,7 +435,6 @@ int run_mpi(const SweepSpec& s, const SweepOptions& opt, std::ostream& out) {
     rc = finish(s, outcomes, dir, seconds_since(t0), out);
     for (int q = 1; q < size; ++q) MPI_Send(&rc, 1, MPI_INT, q, rc_tag, MPI_COMM_WORLD);  // every rank exits with it
   }
-  MPI_Finalize();
   return rc;
 }
 #endif
@@ -768,6 +780,18 @@ void write_sweep_outputs(const SweepSpec& s, const std::vector<SweepOutcome>& ou
     throw;
   }
   h5::check(H5Fclose(file), "closing sweep.h5");
+}
+
+int sweep_rank() { return mpi_world_size() > 0 ? mpi_env_rank() : 0; }
+int sweep_ranks() { return mpi_world_size(); }
+
+void sweep_barrier() {
+#ifdef GRANUPRESS_HAVE_MPI
+  if (mpi_world_size() > 0) {
+    ensure_mpi();
+    MPI_Barrier(MPI_COMM_WORLD);
+  }
+#endif
 }
 
 int run_sweep(const SweepSpec& s, const SweepOptions& opt, std::ostream& out) {

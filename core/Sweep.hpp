@@ -71,4 +71,11 @@ struct SweepOptions {
 // (everything is written anyway), 2 for options that do not fit (--processes under MPI).
 int run_sweep(const SweepSpec& s, const SweepOptions& opt, std::ostream& out);
 
+// Under mpirun: this copy's rank (0 otherwise), and a barrier of all ranks (nothing otherwise).
+// A caller that runs several sweeps under mpirun (a calibration) runs the same code on every rank
+// and lets rank 0 alone write and print.
+int sweep_rank();
+int sweep_ranks();  // 0 when not started by mpirun
+void sweep_barrier();
+
 }  // namespace gp

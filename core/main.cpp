@@ -110,6 +110,7 @@ int main(int argc, char** argv) {
   xs->add_option("--out", xo.out_dir, "Output folder")->required();
   xs->add_option("--pressures", xo.pressures_Pa, "Pressing pressures to tabulate [Pa] (default: a set every run reached)")
       ->delimiter(',');
+  xs->add_option("--dyssol-unit", xo.dyssol_unit_name, "Unit name the Dyssol script lines refer to")->capture_default_str();
 
   std::string calib_file;
   gp::CalibrationOptions co;

@@ -10,6 +10,8 @@
 #include <fstream>
 #include <sstream>
 
+#include <unistd.h>
+
 #include "core/Calibration.hpp"
 #include "core/JsonReader.hpp"
 
@@ -141,4 +143,26 @@ TEST_CASE("Calibration recovers a known bond yield strength from a curve of its 
   CHECK(best == Approx(2e6).epsilon(0.05));
   CHECK(result["best_objective"].get<double>() < 0.02);
   CHECK(result["parameters"][0].contains("sensitivity"));
+
+  // Under mpirun the evaluations' runs are spread over the ranks and the log is the same.
+  if (std::system("command -v mpirun > /dev/null 2>&1") != 0) {
+    WARN("mpirun not found: the MPI calibration is not tested");
+    return;
+  }
+  const std::string mpirun = std::string("mpirun ") + (geteuid() == 0 ? "--allow-run-as-root " : "") + "--oversubscribe -np 2 ";
+  const std::string two = std::string(bin) + " calibrate " + dir + "/calib.json --no-plot --max-evaluations 3 --out ";
+  CHECK(sh(mpirun + two + dir + "/mpi > " + dir + "/mpi.log 2>&1") == 1);
+  CHECK(sh(two + dir + "/fork --processes 2 > " + dir + "/fork.log 2>&1") == 1);
+  const auto objectives = [](const std::string& log) {
+    std::vector<std::string> v;
+    std::stringstream ls(log);
+    for (std::string line; std::getline(ls, line);)
+      if (line.rfind("[calibrate] evaluation", 0) == 0) v.push_back(line.substr(0, line.find("  wall")));
+    return v;
+  };
+  const auto a = objectives(slurp(dir + "/mpi.log")), b = objectives(slurp(dir + "/fork.log"));
+  INFO(slurp(dir + "/mpi.log"));
+  CHECK(a.size() == 3);
+  CHECK(a == b);
+  CHECK(std::filesystem::exists(dir + "/mpi/calibration.h5"));
 }
