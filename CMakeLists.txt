@@ -69,8 +69,18 @@ endif()
 configure_file(core/Version.hpp.in ${CMAKE_BINARY_DIR}/generated/Version.hpp @ONLY)
 
 set(GP_WARN -Wall -Wextra)
+# Fuzzing (tests/fuzz/run_fuzz.sh): clang's libFuzzer over the scene parser, with ASan and UBSan.
+option(GRANUPRESS_FUZZ "Build the libFuzzer target tests/fuzz (needs clang)" OFF)
+if(GRANUPRESS_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "GRANUPRESS_FUZZ needs clang: -DCMAKE_CXX_COMPILER=clang++ (Debian clang-14, libclang-rt-14-dev)")
+  endif()
+  set(GRANUPRESS_SANITIZE ON)
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 if(GRANUPRESS_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  # UB is an error, not a message: a sanitized test run fails on it.
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -95,3 +105,6 @@ add_subdirectory(models/dyssol)
 
 enable_testing()
 add_subdirectory(tests)
+if(GRANUPRESS_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()

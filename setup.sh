@@ -11,7 +11,7 @@ mode="${1:-run}"
 # Debian packages: compiler and CMake, the libraries, and the tools the tests and benchmarks use.
 packages=(build-essential cmake git libeigen3-dev libsundials-dev libhdf5-dev hdf5-tools nlohmann-json3-dev
           catch2 libcli11-dev libomp-dev libopenmpi-dev openmpi-bin python3-matplotlib python3-h5py python3-numpy
-          libnlopt-cxx-dev libboost-dev dyssol libdyssol-dev)
+          libnlopt-cxx-dev libboost-dev dyssol libdyssol-dev clang-14 libclang-rt-14-dev)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -23,14 +23,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string read_text(const std::string& path, bool& ok) {
-  std::ifstream in(path);
-  ok = bool(in);
-  std::stringstream ss;
-  if (ok) ss << in.rdbuf();
-  return ss.str();
-}
-
 std::string resolve(const std::string& rel, const std::string& relative_to) {
   const fs::path p(rel);
   return (p.is_absolute() ? p : fs::path(relative_to).parent_path() / p).lexically_normal().string();
@@ -49,16 +41,7 @@ CalibrationSpec read_calibration(const std::string& path) {
   d.file = path;
   CalibrationSpec s;
   s.file = path;
-  bool ok = false;
-  s.text = read_text(path, ok);
-  if (!ok) throw SceneError(path + ": cannot open the calibration file\n");
-  json j;
-  try {
-    j = json::parse(s.text);
-  } catch (const json::parse_error& e) {
-    d.error("", std::string("not valid JSON: ") + e.what());
-    d.throw_if_any();
-  }
+  json j = parse_json_document(path, "calibration file", s.text);
   JsonObject root(&j, "", &d);
   d.throw_if_any();
   const std::string base = root.string("base_scene");
@@ -83,14 +66,14 @@ CalibrationSpec read_calibration(const std::string& path) {
   if (!base.empty()) {
     s.base_file = resolve(base, path);
     bool opened = false;
-    s.base_text = read_text(s.base_file, opened);
+    s.base_text = read_text_file(s.base_file, opened);
     if (!opened) {
       d.error("/base_scene", "found \"" + base + "\": cannot open " + s.base_file +
                                  "; allowed: a scene file (its path relative to the calibration file)");
     } else {
       try {
         s.base = json::parse(s.base_text);
-      } catch (const json::parse_error& e) {
+      } catch (const json::exception& e) {  // syntax errors, and numbers too large for a double (out_of_range)
         d.errors.push_back(s.base_file + ": /: not valid JSON: " + e.what());
       }
     }
@@ -336,7 +319,7 @@ class Calibrator {
       for (std::size_t c = 0; c < s_.curves.size(); ++c) {
         const std::size_t k = i * s_.curves.size() + c;
         bool ok = false;
-        const std::string text = read_text(dir + "/run_" + std::to_string(k) + "/outcome.json", ok);
+        const std::string text = read_text_file(dir + "/run_" + std::to_string(k) + "/outcome.json", ok);
         SweepOutcome o;
         if (ok) {
           try {

@@ -292,16 +292,38 @@ void JsonObject::finish() {
 }
 
 json parse_json_file(const std::string& path, Diagnostics& d) {
-  std::ifstream in(path);
-  if (!in) {
+  bool ok = false;
+  const std::string text = read_text_file(path, ok);
+  if (!ok) {
     d.error("", "cannot open the file");
     d.throw_if_any();
   }
-  std::stringstream ss;
-  ss << in.rdbuf();
   try {
-    return json::parse(ss.str());
-  } catch (const json::parse_error& e) {
+    return json::parse(text);
+  } catch (const json::exception& e) {  // syntax errors, and numbers too large for a double (out_of_range)
+    d.error("", std::string("not valid JSON: ") + e.what());
+    d.throw_if_any();
+  }
+  return {};
+}
+
+std::string read_text_file(const std::string& path, bool& ok) {
+  std::ifstream in(path);
+  ok = bool(in);
+  std::stringstream ss;
+  if (ok) ss << in.rdbuf();
+  return ss.str();
+}
+
+json parse_json_document(const std::string& path, const std::string& what, std::string& text) {
+  bool ok = false;
+  text = read_text_file(path, ok);
+  if (!ok) throw SceneError(path + ": cannot open the " + what + "\n");
+  Diagnostics d;
+  d.file = path;
+  try {
+    return json::parse(text);
+  } catch (const json::exception& e) {  // syntax errors, and numbers too large for a double (out_of_range)
     d.error("", std::string("not valid JSON: ") + e.what());
     d.throw_if_any();
   }

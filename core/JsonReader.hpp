@@ -79,4 +79,11 @@ class JsonObject {
 // Parses the file; a JSON syntax error becomes a SceneError naming line and column.
 json parse_json_file(const std::string& path, Diagnostics& d);
 
+// The file's text; ok is false when it cannot be opened.
+std::string read_text_file(const std::string& path, bool& ok);
+
+// A JSON document and its text (kept for provenance). "cannot open the <what>" or a syntax error
+// (line and column) throws SceneError naming the file.
+json parse_json_document(const std::string& path, const std::string& what, std::string& text);
+
 }  // namespace gp

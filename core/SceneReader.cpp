@@ -555,7 +555,7 @@ SceneSpec read_scene_text(const std::string& text, const std::string& name) {
   json j;
   try {
     j = json::parse(text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // syntax errors, and numbers too large for a double (out_of_range)
     d.error("", std::string("not valid JSON: ") + e.what());
     d.throw_if_any();
   }

@@ -50,14 +50,6 @@ std::string shown(const json& v) {
   return "null";
 }
 
-std::string read_text(const std::string& path, bool& ok) {
-  std::ifstream in(path);
-  ok = bool(in);
-  std::stringstream ss;
-  if (ok) ss << in.rdbuf();
-  return ss.str();
-}
-
 }  // namespace
 
 // Where a pointer leaves the base scene: "" when it may be written there (an existing value, or a
@@ -348,7 +340,7 @@ int run_forked(const SweepSpec& s, const SweepOptions& opt, std::ostream& out) {
   std::vector<SweepOutcome> outcomes;
   for (std::size_t k = 0; k < n; ++k) {
     bool ok = false;
-    const std::string text = read_text(run_dir(dir, k) + "/outcome.json", ok);
+    const std::string text = read_text_file(run_dir(dir, k) + "/outcome.json", ok);
     outcomes.push_back(parse_or_fail(ok ? text : "", k, missing[k]));
   }
   return finish(s, outcomes, dir, seconds_since(t0), out);
@@ -446,16 +438,7 @@ SweepSpec read_sweep(const std::string& path) {
   d.file = path;
   SweepSpec s;
   s.file = path;
-  bool ok = false;
-  s.text = read_text(path, ok);
-  if (!ok) throw SceneError(path + ": cannot open the sweep file\n");
-  json j;
-  try {
-    j = json::parse(s.text);
-  } catch (const json::parse_error& e) {
-    d.error("", std::string("not valid JSON: ") + e.what());
-    d.throw_if_any();
-  }
+  json j = parse_json_document(path, "sweep file", s.text);
   JsonObject root(&j, "", &d);
   d.throw_if_any();
   const std::string base = root.string("base_scene");
@@ -470,7 +453,7 @@ SweepSpec read_sweep(const std::string& path) {
     const fs::path bp(base);
     s.base_file = (bp.is_absolute() ? bp : fs::path(path).parent_path() / bp).lexically_normal().string();
     bool opened = false;
-    s.base_text = read_text(s.base_file, opened);
+    s.base_text = read_text_file(s.base_file, opened);
     if (!opened) {
       d.error("/base_scene", "found \"" + base + "\": cannot open " + s.base_file +
                                  "; allowed: a scene file (its path relative to the sweep file)");
@@ -480,7 +463,7 @@ SweepSpec read_sweep(const std::string& path) {
         have_base = s.base.is_object();
         if (!have_base) d.error("/base_scene", "found \"" + base + "\": " + s.base_file + " holds " + shown(s.base) +
                                                    "; allowed: a scene file (a JSON object)");
-      } catch (const json::parse_error& e) {
+      } catch (const json::exception& e) {  // syntax errors, and numbers too large for a double (out_of_range)
         d.errors.push_back(s.base_file + ": /: not valid JSON: " + e.what());
       }
     }

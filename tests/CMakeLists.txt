@@ -15,7 +15,7 @@ gp_test(test_contact models/test_contact_impact.cpp models/test_oblique_impact.c
 gp_test(test_bonds models/test_bonds.cpp)
 gp_test(test_moisture models/test_moisture.cpp)
 gp_test(test_core core/test_neighbor_list.cpp core/test_bed_physics.cpp core/test_walls_and_monitor.cpp)
-gp_test(test_scenes scenes/test_scene_validation.cpp)
+gp_test(test_scenes scenes/test_scene_validation.cpp scenes/test_fuzz_regressions.cpp)
 gp_test(test_porcelain scenes/test_porcelain_pressing.cpp)
 gp_test(test_sweep core/test_sweep.cpp)
 gp_test(test_fit core/test_fit_law.cpp core/test_calibration.cpp)

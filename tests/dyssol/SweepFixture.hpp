@@ -11,7 +11,12 @@
 #pragma once
 #include <hdf5.h>
 
+#include <unistd.h>
+
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -19,6 +24,21 @@
 #include "core/Hdf5.hpp"
 
 namespace gp::test {
+
+// A fresh folder under the temporary directory; the process id keeps two builds' test runs apart.
+inline std::filesystem::path fresh_dir(const std::string& prefix, const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() / (prefix + std::to_string(getpid()) + "_" + name);
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+inline std::string read_text(const std::filesystem::path& p) {
+  std::ifstream f(p);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
 
 inline double fixture_density(double P_MPa, double w) {
   return (700 + 10 * P_MPa) * std::exp((0.01 + 0.0002 * P_MPa) * w);

@@ -28,20 +28,9 @@ namespace {
 // the rounding of the moisture through Dyssol's phase masses.
 constexpr double kTolerance = 1e-10;
 
-// A fresh folder; the process id keeps two builds' test runs apart.
-fs::path fresh_dir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("gp_test_dyssol_" + std::to_string(getpid()) + "_" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
+fs::path fresh_dir(const std::string& name) { return test::fresh_dir("gp_test_dyssol_", name); }
 
-std::string read_text(const fs::path& p) {
-  std::ifstream f(p);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
+using test::read_text;
 
 struct DyssolRun {
   std::string log;  // what DyssolC printed

@@ -23,20 +23,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-fs::path fresh_dir(const std::string& name) {
-  // The process id keeps two builds' test runs apart.
-  const fs::path dir = fs::temp_directory_path() / ("gp_test_surrogate_" + std::to_string(getpid()) + "_" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
+fs::path fresh_dir(const std::string& name) { return test::fresh_dir("gp_test_surrogate_", name); }
 
-std::string read_text(const fs::path& p) {
-  std::ifstream f(p);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
+using test::read_text;
 
 // The message of the SceneError that export_surrogate throws ("" when it does not throw one).
 std::string export_error(const SurrogateOptions& opt) {

@@ -1,0 +1,30 @@
+#!/usr/bin/env bash
+# Fuzz the scene parser and validator for a bounded time with libFuzzer (clang 14 from Debian,
+# libclang-rt-14-dev), under AddressSanitizer and UndefinedBehaviorSanitizer.
+#   tests/fuzz/run_fuzz.sh [SECONDS=60] [BUILD_DIR=build-fuzz]
+# The corpus starts from every shipped scene and test scene; new interesting inputs are kept in
+# BUILD_DIR/fuzz-corpus. A finding (crash, leak, UB, an exception other than SceneError, a hang
+# over 10 s) is written to tests/fuzz/regressions/ and the script exits non-zero: commit that file,
+# fix the bug; tests/scenes/test_fuzz_regressions.cpp then replays it in every test run.
+set -euo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")/../.."
+seconds="${1:-60}"
+build="${2:-build-fuzz}"
+cxx=$(command -v clang++-14 || command -v clang++ || true)
+cc=$(command -v clang-14 || command -v clang || true)
+[ -n "$cxx" ] || { echo "run_fuzz: needs clang++ (Debian: clang-14 libclang-rt-14-dev)"; exit 2; }
+cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_C_COMPILER="$cc" -DCMAKE_CXX_COMPILER="$cxx" \
+      -DGRANUPRESS_FUZZ=ON -DGRANUPRESS_NATIVE=OFF -DGRANUPRESS_DYSSOL=OFF -DGRANUPRESS_MPI=OFF > "$build.log" 2>&1 \
+  || { cat "$build.log"; exit 1; }
+cmake --build "$build" -j"$(nproc)" --target fuzz_scene >> "$build.log" 2>&1 || { tail -30 "$build.log"; exit 1; }
+corpus="$build/fuzz-corpus"
+mkdir -p "$corpus" tests/fuzz/regressions
+seeds=$(find scenes tests/data -name '*.json' | sort)
+rc=0
+"$build/tests/fuzz/fuzz_scene" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len=65536 \
+  -artifact_prefix=tests/fuzz/regressions/ -print_final_stats=1 "$corpus" $seeds 2>&1 | tail -25 || rc=$?
+if [ "$rc" -ne 0 ]; then
+  echo "run_fuzz: a finding was written to tests/fuzz/regressions/ (exit $rc)"
+  exit 1
+fi
+echo "run_fuzz: no finding in $seconds s"
