@@ -90,6 +90,9 @@ add_library(granupress_lib STATIC ${GP_CORE_SRC})
 target_include_directories(granupress_lib PUBLIC ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated ${HDF5_INCLUDE_DIRS})
 target_link_libraries(granupress_lib PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX ${HDF5_C_LIBRARIES} CLI11::CLI11 NLopt::nlopt)
 target_compile_options(granupress_lib PRIVATE ${GP_WARN})
+# GCC 12 warns inside its own AVX-512 intrinsics when Eigen's dense solvers are built with
+# -march=native (a false positive in avx512fintrin.h, not in our code).
+set_source_files_properties(core/FitLaw.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
 if(MPI_CXX_FOUND)
   target_link_libraries(granupress_lib PUBLIC MPI::MPI_CXX)
   target_compile_definitions(granupress_lib PUBLIC GRANUPRESS_HAVE_MPI)
