@@ -68,6 +68,9 @@ TEST_CASE("Exponential fit: noisy points from Table 3 come back within their sta
       r2_sum += f.r2;
     }
     INFO("a = " << a << ", b = " << b);
+    WARN("law " << a << " exp(" << b << " w): |a - a0| < se_a in " << in1_a / double(trials) << ", |b - b0| < se_b in "
+                << in1_b / double(trials) << ", < 2 se_b in " << in2_b / double(trials) << ", new point inside the 90 % bounds in "
+                << inside_bounds / double(trials) << " of " << trials << " trials");
     // Binomial scatter of a 68 % rate over 600 trials is 1.9 %; the errors are linearised (delta
     // method): allow 5 %.
     CHECK(in1_a / double(trials) == Approx(0.67).margin(0.05));
