@@ -291,6 +291,19 @@ void JsonObject::finish() {
   }
 }
 
+namespace {
+// Syntax errors, and numbers too large for a double (nlohmann's out_of_range), become d's error.
+json parse_or_report(const std::string& text, Diagnostics& d) {
+  try {
+    return json::parse(text);
+  } catch (const json::exception& e) {
+    d.error("", std::string("not valid JSON: ") + e.what());
+    d.throw_if_any();
+  }
+  return {};
+}
+}  // namespace
+
 json parse_json_file(const std::string& path, Diagnostics& d) {
   bool ok = false;
   const std::string text = read_text_file(path, ok);
@@ -298,13 +311,7 @@ json parse_json_file(const std::string& path, Diagnostics& d) {
     d.error("", "cannot open the file");
     d.throw_if_any();
   }
-  try {
-    return json::parse(text);
-  } catch (const json::exception& e) {  // syntax errors, and numbers too large for a double (out_of_range)
-    d.error("", std::string("not valid JSON: ") + e.what());
-    d.throw_if_any();
-  }
-  return {};
+  return parse_or_report(text, d);
 }
 
 std::string read_text_file(const std::string& path, bool& ok) {
@@ -321,13 +328,7 @@ json parse_json_document(const std::string& path, const std::string& what, std::
   if (!ok) throw SceneError(path + ": cannot open the " + what + "\n");
   Diagnostics d;
   d.file = path;
-  try {
-    return json::parse(text);
-  } catch (const json::exception& e) {  // syntax errors, and numbers too large for a double (out_of_range)
-    d.error("", std::string("not valid JSON: ") + e.what());
-    d.throw_if_any();
-  }
-  return {};
+  return parse_or_report(text, d);
 }
 
 }  // namespace gp
