@@ -245,7 +245,7 @@ class Calibrator {
       throw;
     }
     H5Fclose(f);
- if (!log_.empty())
+    if (!log_.empty())
       out_ << "calibrate: resuming: " << log_.size() << " evaluations in " << log_path_ << " are reused, not rerun\n";
   }
 
@@ -299,8 +299,8 @@ class Calibrator {
         if (moisture) run.push_back(c.has_moisture ? c.moisture_percent : s_.base.value("/moisture/value_percent"_json_pointer, 0.0));
         sw.runs.push_back(run);
       }
-    for (auto& p : sw.parameters)
-      for (const auto& r : sw.runs) p.values.push_back(r[&p - &sw.parameters[0]]);
+    for (std::size_t q = 0; q < sw.parameters.size(); ++q)
+      for (const auto& r : sw.runs) sw.parameters[q].values.push_back(r[q]);
     const std::string dir = o_.out_dir + "/evaluation_" + std::to_string(log_.size());
     out_ << std::flush;  // the workers are forked: nothing buffered may be printed twice
     SweepOptions so;
