@@ -256,13 +256,13 @@ class Calibrator {
     ++calls_;
     for (const Evaluation& e : log_)
       if (e.x == x) {
-        print(e, calls_, true);
         note_best(x, e.objective);
+        print(e, calls_, true);
         return e.objective;
       }
     std::vector<Evaluation> batch = evaluate({x});
-    print(batch[0], calls_, false);
     note_best(x, batch[0].objective);
+    print(batch[0], calls_, false);
     return batch[0].objective;
   }
 
@@ -357,8 +357,7 @@ class Calibrator {
   void print(const Evaluation& e, int n, bool reused) {
     out_ << "[calibrate] evaluation " << n << ":";
     for (std::size_t p = 0; p < e.x.size(); ++p) out_ << " " << s_.parameters[p].name << " = " << fmt(e.x[p], 6);
-    best_ = std::min(best_, e.objective);
-    out_ << "  objective " << fmt(e.objective, 5) << " (best " << fmt(best_, 5) << ")";
+    out_ << "  objective " << fmt(e.objective, 5) << " (best " << fmt(best_objective_, 5) << ")";
     if (reused) out_ << "  [from the log]";
     else out_ << "  wall " << fmt(e.wall_s, 3) << " s";
     if (e.status != 0) out_ << "  a run failed (exit " << e.status << "): " << e.message.substr(0, e.message.find('\n'));
@@ -424,7 +423,6 @@ class Calibrator {
   std::string log_path_;
   std::vector<Evaluation> log_;
   int calls_ = 0;
-  double best_ = HUGE_VAL;
   double best_objective_ = HUGE_VAL;
   std::vector<double> best_x_;
 };
@@ -549,12 +547,7 @@ int run_calibration(const CalibrationSpec& s, const CalibrationOptions& o, std::
   }
   if (!cal.lead()) return finished ? 0 : 1;
   const std::string path = o.out_dir + "/calibration.json";
-  {
-    std::ofstream f(path + ".tmp");
-    f << j.dump(1) << "\n";
-    if (!f.flush()) throw std::runtime_error("cannot write " + path);
-  }
-  fs::rename(path + ".tmp", path);
+  write_text_file(path, j.dump(1) + "\n");
   out << "written " << path << " and " << o.out_dir << "/calibration.h5\n";
   if (o.plot && run_plot_script(path, o.out_dir) != 0) out << "note: the figure was not drawn (see the plot script's message)\n";
   return finished ? 0 : 1;

@@ -49,16 +49,6 @@ std::string safe_stem(const std::string& name) {
   return s;
 }
 
-void write_text(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream f(tmp);
-    f << text;
-    if (!f.flush()) throw std::runtime_error("cannot write " + tmp);
-  }
-  fs::rename(tmp, path);  // never a half-written file under the final name
-}
-
 std::string out_folder(const FitLawOptions& o) {
   std::string d = o.out_dir.empty() ? fs::path(o.input).parent_path().string() : o.out_dir;
   if (d.empty()) d = ".";
@@ -122,7 +112,7 @@ ExpFit fit_exponential_points(const Points& p, const FitLawOptions& o, std::ostr
   if (paper) j["paper"] = {{"a", paper->a}, {"b", paper->b}, {"r2", paper->r2}, {"source", "seed 002, Table 3"}};
   const std::string dir = out_folder(o);
   const std::string path = dir + "/fit_" + safe_stem(p.y_name) + ".json";
-  write_text(path, j.dump(1) + "\n");
+  write_text_file(path, j.dump(1) + "\n");
   out << "  written " << path << "\n";
   if (o.plot && run_plot_script(path, dir) != 0) out << "  note: the figure was not drawn (see the plot script's message)\n";
   return nl;
@@ -219,7 +209,7 @@ int fit_compaction_law(const FitLawOptions& o, std::ostream& out) {
   j["y"] = ys;
   const std::string dir = out_folder(o);
   const std::string path = dir + "/fit_" + o.law + ".json";
-  write_text(path, j.dump(1) + "\n");
+  write_text_file(path, j.dump(1) + "\n");
   out << "  written " << path << "\n";
   if (o.plot && run_plot_script(path, dir) != 0) out << "  note: the figure was not drawn (see the plot script's message)\n";
   return 0;
@@ -284,7 +274,7 @@ int reproduce_laws_command(const ReproduceLawsOptions& o, std::ostream& out) {
   t << "green_density_g_cm3,paper," << kPaperDensity.a << ",," << kPaperDensity.b << ",," << kPaperDensity.r2 << ",\n";
   t << "porosity_percent,granupress," << q.a << "," << q.se_a << "," << q.b << "," << q.se_b << "," << q.r2 << "," << q.n << "\n";
   t << "porosity_percent,paper," << kPaperPorosity.a << ",," << kPaperPorosity.b << ",," << kPaperPorosity.r2 << ",\n";
-  write_text(o.out_dir + "/laws.csv", t.str());
+  write_text_file(o.out_dir + "/laws.csv", t.str());
 
   out << "\n| law (at 25 MPa) | | a | b | R² |\n|---|---|---|---|---|\n";
   out << "| green density [g/cm³] | granupress | " << fmt(d.a) << " ± " << fmt(d.se_a, 2) << " | " << fmt(d.b) << " ± "

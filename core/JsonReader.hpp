@@ -82,6 +82,10 @@ json parse_json_file(const std::string& path, Diagnostics& d);
 // The file's text; ok is false when it cannot be opened.
 std::string read_text_file(const std::string& path, bool& ok);
 
+// Writes path.tmp, then renames it to path: never a half-written file under the final name.
+// Throws std::runtime_error when it cannot.
+void write_text_file(const std::string& path, const std::string& text);
+
 // A JSON document and its text (kept for provenance). "cannot open the <what>" or a syntax error
 // (line and column) throws SceneError naming the file.
 json parse_json_document(const std::string& path, const std::string& what, std::string& text);
