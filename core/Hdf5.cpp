@@ -47,7 +47,10 @@ namespace {
 void write_any(hid_t loc, const std::string& name, hid_t type, const void* data, hsize_t rows, hsize_t cols) {
   hsize_t dims[2] = {rows, cols};
   hid_t space = H5Screate_simple(cols == 1 ? 1 : 2, dims, nullptr);
-  hid_t d = H5Dcreate2(loc, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
+  H5Pset_obj_track_times(dcpl, false);
+  hid_t d = H5Dcreate2(loc, name.c_str(), type, space, H5P_DEFAULT, dcpl, H5P_DEFAULT);
+  H5Pclose(dcpl);
   if (d < 0) throw std::runtime_error("HDF5: cannot create dataset " + name);
   if (rows > 0) check(H5Dwrite(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), "dataset write");
   H5Dclose(d);
@@ -60,6 +63,33 @@ void write_dataset(hid_t loc, const std::string& name, const double* data, hsize
 }
 void write_dataset(hid_t loc, const std::string& name, const int* data, hsize_t rows, hsize_t cols) {
   write_any(loc, name, H5T_NATIVE_INT, data, rows, cols);
+}
+
+hid_t create_group(hid_t loc, const std::string& name) {
+  hid_t gcpl = H5Pcreate(H5P_GROUP_CREATE);
+  H5Pset_obj_track_times(gcpl, false);
+  hid_t g = H5Gcreate2(loc, name.c_str(), H5P_DEFAULT, gcpl, H5P_DEFAULT);
+  H5Pclose(gcpl);
+  if (g < 0) throw std::runtime_error("HDF5: cannot create group " + name);
+  return g;
+}
+
+void write_bytes(hid_t loc, const std::string& name, const void* data, std::size_t bytes) {
+  write_any(loc, name, H5T_NATIVE_UCHAR, data, bytes, 1);
+}
+
+std::vector<unsigned char> read_bytes(hid_t loc, const std::string& name) {
+  if (!exists(loc, name)) throw std::runtime_error("HDF5: no dataset " + name);
+  hid_t d = H5Dopen2(loc, name.c_str(), H5P_DEFAULT);
+  if (d < 0) throw std::runtime_error("HDF5: cannot open dataset " + name);
+  hid_t space = H5Dget_space(d);
+  const hssize_t n = H5Sget_simple_extent_npoints(space);
+  std::vector<unsigned char> v(n > 0 ? std::size_t(n) : 0);
+  const herr_t e = v.empty() ? 0 : H5Dread(d, H5T_NATIVE_UCHAR, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
+  H5Sclose(space);
+  H5Dclose(d);
+  if (e < 0) throw std::runtime_error("HDF5: cannot read dataset " + name);
+  return v;
 }
 
 std::vector<double> read_dataset(hid_t loc, const std::string& name) {

@@ -17,7 +17,13 @@ void write_dataset(hid_t loc, const std::string& name, const double* data, hsize
 void write_dataset(hid_t loc, const std::string& name, const int* data, hsize_t rows, hsize_t cols = 1);
 // A dataset's values as doubles (any numeric type, any shape, flattened); throws when absent.
 std::vector<double> read_dataset(hid_t loc, const std::string& name);
-bool exists(hid_t loc, const std::string& path);  // a link at path (each level checked)
+bool exists(hid_t loc, const std::string& path);
+// A group without modification times (as every dataset written here), so that two identical runs
+// write identical files.
+hid_t create_group(hid_t loc, const std::string& name);
+// Raw bytes of trivially copyable data (checkpoints: exact, in this machine's layout).
+void write_bytes(hid_t loc, const std::string& name, const void* data, std::size_t bytes);
+std::vector<unsigned char> read_bytes(hid_t loc, const std::string& name);  // a link at path (each level checked)
 // HDF5 names cannot hold '/': a column named by a JSON pointer is stored escaped as in a pointer
 // token ('~' -> "~0", '/' -> "~1"): /moisture/value_percent -> ~1moisture~1value_percent.
 std::string escaped_name(const std::string& column);

@@ -1,6 +1,12 @@
-// Results: the run's output folder. results.h5 (/series columns, /snapshots/<k>, /summary, provenance
-// attributes), series.csv and snapshots.xdmf (ParaView). The HDF5 file is opened, appended and closed
-// at every flush, so a kill between flushes leaves a readable file with everything flushed so far.
+// Results: the run's output folder.
+//   results.h5    /series (one dataset per column), /snapshots/<k> (links to snapshots/<k>.h5),
+//                 /summary (attributes), provenance attributes on the root (scene text, scene file,
+//                 version, git commit, the settings used), and /run_info (date, wall time, resumes:
+//                 the only part that differs between two identical runs).
+//   series.csv, snapshots.xdmf (ParaView), snapshots/<k>.h5.
+// Crash safety: every flush writes results.h5 and series.csv whole to a temporary file and renames
+// it over the old one (rename is atomic on POSIX), and each snapshot is its own file written the same
+// way. A kill -9 at any moment therefore leaves the complete files of the last flush.
 #pragma once
 #include <map>
 #include <string>
@@ -11,33 +17,57 @@
 
 namespace gp {
 
+struct Provenance {
+  std::string scene_text;     // the scene file as given
+  std::string scene_file;
+  std::string settings_json;  // the settings actually used (core/Provenance.hpp)
+  int threads = 1;
+};
+
 class Results {
  public:
-  // Creates DIR (if needed) and a fresh results.h5 with the provenance attributes.
-  Results(const std::string& dir, const std::vector<std::string>& columns, const std::string& scene_text,
-          const std::string& scene_file, int threads);
+  struct SnapInfo {
+    int index = 0;
+    double time = 0;
+    std::size_t n = 0, nbonds = 0;
+    std::string label;
+  };
+  // What a checkpoint keeps of the results, so that a resumed run continues the same files.
+  struct State {
+    std::vector<std::vector<double>> rows;
+    std::vector<SnapInfo> snaps;
+  };
+
+  // Creates DIR (if needed) and writes results.h5. With `resume`, the rows and snapshots of a
+  // checkpoint are taken over (snapshot files written after the checkpoint are overwritten).
+  Results(const std::string& dir, const std::vector<std::string>& columns, const Provenance& prov,
+          const State* resume = nullptr);
 
   void add_row(const std::vector<double>& row);  // one value per column, kept until flush()
-  // Writes a snapshot group /snapshots/<k> (and flushes the series).
-  // With bonds, the intact ones are written too (particle ids, N x 2) and shown as lines in XDMF.
+  // Writes snapshots/<k>.h5 (particles in creation order; intact bonds as particle ids, N x 2, shown
+  // as lines in XDMF), then flushes.
   void snapshot(double time, const Particles& p, const std::string& label = "", const BondList* bonds = nullptr);
   void flush();
-  // Writes scalar values into /summary (attributes) and flushes.
+  // Scalar values and texts for /summary (attributes); flushes.
   void summary(const std::map<std::string, double>& values, const std::map<std::string, std::string>& text = {});
+  // Values for /run_info (wall time, resumes); written at the next flush.
+  void run_info(const std::string& key, double value) { run_info_[key] = value; }
 
   const std::string& dir() const { return dir_; }
   std::string h5_path() const { return dir_ + "/results.h5"; }
-  const std::vector<std::vector<double>>& rows() const { return all_rows_; }
+  const std::vector<std::vector<double>>& rows() const { return state_.rows; }
   const std::vector<std::string>& columns() const { return columns_; }
+  const State& state() const { return state_; }
 
  private:
   void write_xdmf() const;
   std::string dir_;
   std::vector<std::string> columns_;
-  std::vector<std::vector<double>> all_rows_;
-  std::size_t flushed_rows_ = 0;
-  struct SnapInfo { int index; double time; std::size_t n; std::size_t nbonds; };
-  std::vector<SnapInfo> snaps_;
+  Provenance prov_;
+  std::string date_;
+  State state_;
+  std::map<std::string, double> summary_values_, run_info_;
+  std::map<std::string, std::string> summary_text_;
 };
 
 }  // namespace gp

@@ -3,6 +3,7 @@
 #pragma once
 #include <map>
 #include <ostream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -22,6 +23,23 @@ class SceneController {
   virtual double expected_duration() const = 0;               // simulated seconds (estimate)
   virtual double expected_impact_speed(const System& s) const = 0;  // [m/s]
   virtual void summary(const System& s, std::map<std::string, double>& values, std::ostream& out) const = 0;
+  // Checkpoints: the scene's own state (phase, readings so far) as numbers, read back in the same
+  // order by load_state on a controller started on the same scene.
+  virtual void save_state(std::vector<double>& out) const = 0;
+  virtual void load_state(const std::vector<double>& in) = 0;
+};
+
+// Reads numbers back in the order save_state wrote them; throws when the list is short.
+class StateReader {
+ public:
+  explicit StateReader(const std::vector<double>& v) : v_(v) {}
+  double operator()() {
+    if (k_ >= v_.size()) throw std::runtime_error("checkpoint: the scene state is shorter than this scene type writes");
+    return v_[k_++];
+  }
+ private:
+  const std::vector<double>& v_;
+  std::size_t k_ = 0;
 };
 
 // The "generic" scene: walls move by their stages, the run ends at stop time.
@@ -37,6 +55,8 @@ class GenericScene final : public SceneController {
   double expected_duration() const override { return stop_; }
   double expected_impact_speed(const System& s) const override;
   void summary(const System& s, std::map<std::string, double>& values, std::ostream& out) const override;
+  void save_state(std::vector<double>&) const override {}  // nothing beyond the System
+  void load_state(const std::vector<double>&) override {}
 
  private:
   double stop_;

@@ -2,20 +2,27 @@
 
 #include <algorithm>
 #include <chrono>
+#include <csignal>
+#include <filesystem>
 #include <cmath>
 #include <cstdio>
 #include <iomanip>
 #include <sstream>
 
 #include <omp.h>
+#include <unistd.h>
 
+#include "core/Checkpoint.hpp"
 #include "core/Integrator.hpp"
 #include "core/JsonReader.hpp"
 #include "core/MoistureSetup.hpp"
 #include "core/ParticleFile.hpp"
+#include "core/Provenance.hpp"
 #include "core/Results.hpp"
 #include "generators/GranulePlacement.hpp"
 #include "generators/GranuleTemplate.hpp"
+
+#include "Version.hpp"
 
 namespace gp {
 
@@ -320,39 +327,95 @@ void describe(const SceneSpec& spec, const BuiltScene& b, std::ostream& out, con
   for (const auto& w : b.warnings) out << w << "\n";
 }
 
-RunOutcome run_scene(const SceneSpec& spec, BuiltScene& b, const RunOptions& opt, std::ostream& log) {
+namespace {
+
+volatile std::sig_atomic_t g_stop_signal = 0;
+
+extern "C" void on_stop_signal(int sig) {
+  g_stop_signal = sig;
+  const char msg[] = "\ngranupress: signal received: writing a checkpoint and the results at the next step (a second signal kills at once)\n";
+  [[maybe_unused]] const auto n = write(2, msg, sizeof msg - 1);
+}
+
+}  // namespace
+
+void install_stop_signals() {
+  struct sigaction sa {};
+  sa.sa_handler = on_stop_signal;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = SA_RESETHAND;  // the second signal takes the default action
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
+
+RunOutcome run_scene(const SceneSpec& spec, BuiltScene& b, const RunOptions& opt, std::ostream& log, const Checkpoint* from) {
   using clock = std::chrono::steady_clock;
   const auto t0 = clock::now();
   System& s = b.sys;
   ForceKernel& k = *b.kernel;
   SceneController& c = *b.controller;
+  BondKernel* bk = b.bond_kernel.get();
   for (const auto& w : b.warnings) log << w << "\n";
-  rebuild_neighbors(s);
-  k.compute(s);
 
-  Results res(opt.out_dir, c.columns(), spec.text, spec.file, omp_get_max_threads());
+  Provenance prov{spec.text, spec.file, settings_used_json(spec, b, omp_get_max_threads()), omp_get_max_threads()};
   const double T = c.expected_duration();
   const double series_dt = spec.series_interval > 0 ? spec.series_interval : T / 1000.0;
   const double snap_dt = spec.snapshot_interval > 0 ? spec.snapshot_interval : 1e300;
-  double next_series = 0, next_snap = snap_dt;
+  RunLoopState L;
   std::vector<double> row;
-  c.row(s, row);
-  res.add_row(row);
-  next_series += series_dt;
-  res.snapshot(s.time, s.p, "initial", &s.bonds);
-
-  // Energy bookkeeping for the monitor: kinetic energy can never exceed what went in.
-  BondKernel* bk = b.bond_kernel.get();
-  if (bk) bk->compute(s);
-  const double e_kin0 = kinetic_energy(s), e_el0 = k.contact_energy(s) + (bk ? bk->bond_energy(s) : 0.0),
-               pe0 = gravity_potential(s);
-  double wall_work_in = 0;
+  std::unique_ptr<Results> res_ptr;
+  if (from) {
+    // The state was restored: no initial force pass (the forces of the last step are in it).
+    L = from->loop;
+    L.resumes += 1;
+    res_ptr = std::make_unique<Results>(opt.out_dir, c.columns(), prov, &from->results);
+    log << "resumed at step " << s.step << " (t = " << s.time << " s) from " << opt.out_dir << "/checkpoint.h5, resume "
+        << L.resumes << "\n";
+  } else {
+    rebuild_neighbors(s);
+    k.compute(s);
+    if (bk) bk->compute(s);
+    res_ptr = std::make_unique<Results>(opt.out_dir, c.columns(), prov);
+    c.row(s, row);
+    res_ptr->add_row(row);
+    L.next_series = series_dt;
+    L.next_snap = snap_dt;
+    res_ptr->snapshot(s.time, s.p, "initial", &s.bonds);
+    // Energy bookkeeping for the monitor: kinetic energy can never exceed what went in.
+    L.e_kin0 = kinetic_energy(s);
+    L.e_el0 = k.contact_energy(s) + (bk ? bk->bond_energy(s) : 0.0);
+    L.pe0 = gravity_potential(s);
+  }
+  Results& res = *res_ptr;
   GoodState good{s.p, s.time, s.step};
 
   auto elapsed = [&] { return std::chrono::duration<double>(clock::now() - t0).count(); };
-  double last_progress = 0;
-  long last_progress_step = 0;
+  auto total_wall = [&] { return L.wall_seconds + elapsed(); };
+  double last_progress = 0, last_checkpoint = 0;
+  long last_progress_step = s.step;
+  const double frac0 = from ? std::clamp(c.progress(s), 0.0, 1.0) : 0.0;
   RunOutcome outcome;
+  const std::string ckpt_path = opt.out_dir + "/checkpoint.h5";
+  auto save_checkpoint = [&] {
+    Checkpoint ck;
+    ck.scene_text = spec.text;
+    ck.scene_file = spec.file.empty() ? "" : std::filesystem::absolute(spec.file).string();
+    ck.threads = omp_get_max_threads();
+    ck.checkpoint_every_s = opt.checkpoint_every_s;
+    ck.loop = L;
+    ck.loop.wall_seconds = total_wall();
+    c.save_state(ck.controller);
+    ck.results = res.state();
+    res.run_info("wall_time_s", total_wall());
+    res.run_info("resumes", L.resumes);
+    res.flush();
+    const auto w0 = clock::now();
+    write_checkpoint(ckpt_path, s, ck);
+    last_checkpoint = elapsed();
+    if (!opt.quiet)
+      log << "checkpoint   step " << s.step << " written to " << ckpt_path << " in " << std::setprecision(3)
+          << std::chrono::duration<double>(clock::now() - w0).count() << " s\n" << std::flush;
+  };
 
   auto fail = [&](const std::string& why) {
     outcome.exit_code = 3;
@@ -360,6 +423,7 @@ RunOutcome run_scene(const SceneSpec& spec, BuiltScene& b, const RunOptions& opt
     res.flush();
     res.snapshot(good.time, good.p, "last_good_state", &s.bonds);
     std::map<std::string, double> v{{"unstable", 1}, {"last_good_time_s", good.time}, {"last_good_step", double(good.step)}};
+    res.run_info("wall_time_s", total_wall());
     res.summary(v, {{"diagnosis", why}});
     log << "\nerror: run stopped, unstable: " << why << "\n"
         << "       the last good state (t = " << good.time << " s, step " << good.step << ") is snapshot '"
@@ -369,16 +433,20 @@ RunOutcome run_scene(const SceneSpec& spec, BuiltScene& b, const RunOptions& opt
   bool done = false;
   while (!done) {
     step(s, k, bk);
-    for (const Wall& w : s.walls) wall_work_in += std::max(w.power, 0.0) * s.dt;
+    for (const Wall& w : s.walls) L.wall_work_in += std::max(w.power, 0.0) * s.dt;
     done = c.after_step(s);
+    const int signal_now = g_stop_signal;
+    const bool stop_now = !done && (signal_now != 0 || (opt.stop_at_step >= 0 && s.step >= opt.stop_at_step));
+    bool checked = false;
 
-    if (s.step % spec.monitor_every == 0 || done) {
+    if (s.step % spec.monitor_every == 0 || done || stop_now) {
+      checked = true;
       // 1. Finite positions and velocities.
       for (std::size_t i = 0; i < s.p.size(); ++i)
         if (!isfinite(s.p.x[i]) || !isfinite(s.p.v[i]) || !isfinite(s.p.w[i])) {
           fail("particle " + std::to_string(s.p.id[i]) + " has a non-finite position or velocity at step " + std::to_string(s.step) +
                " (t = " + std::to_string(s.time) + " s)");
-          return outcome.wall_seconds = elapsed(), outcome;
+          return outcome.wall_seconds = total_wall(), outcome;
         }
       // 2. Overlaps.
       double worst = 0;
@@ -407,11 +475,11 @@ RunOutcome run_scene(const SceneSpec& spec, BuiltScene& b, const RunOptions& opt
           << " (t = " << s.time << " s) exceeds the limit " << spec.max_overlap_fraction
           << " (/monitor/max_overlap_fraction); reduce the time step or the loading speed, or stiffen the particles";
         fail(m.str());
-        return outcome.wall_seconds = elapsed(), outcome;
+        return outcome.wall_seconds = total_wall(), outcome;
       }
       // 3. Energy: kinetic energy above everything put in (initial kinetic + elastic, gravity, walls).
       const double ek = kinetic_energy(s);
-      const double avail = e_kin0 + e_el0 + (pe0 - gravity_potential(s)) + wall_work_in;
+      const double avail = L.e_kin0 + L.e_el0 + (L.pe0 - gravity_potential(s)) + L.wall_work_in;
       if (ek > 2.0 * std::max(avail, 0.0) + 1e-300) {
         std::size_t fast = 0;
         for (std::size_t i = 1; i < s.p.size(); ++i)
@@ -421,41 +489,56 @@ RunOutcome run_scene(const SceneSpec& spec, BuiltScene& b, const RunOptions& opt
           << " (t = " << s.time << " s): the integration is unstable; fastest particle " << s.p.id[fast] << " at "
           << norm(s.p.v[fast]) << " m/s; time step " << s.dt << " s is " << b.ts.fraction << " of the limit";
         fail(m.str());
-        return outcome.wall_seconds = elapsed(), outcome;
+        return outcome.wall_seconds = total_wall(), outcome;
       }
       good.p = s.p;
       good.time = s.time;
       good.step = s.step;
     }
 
-    if (s.time >= next_series || done) {
+    if (s.time >= L.next_series || done) {
       c.row(s, row);
       res.add_row(row);
-      next_series += series_dt;
-      while (next_series <= s.time) next_series += series_dt;
+      L.next_series += series_dt;
+      while (L.next_series <= s.time) L.next_series += series_dt;
     }
-    if (s.time >= next_snap && !done) {
+    if (s.time >= L.next_snap && !done) {
       res.snapshot(s.time, s.p, "", &s.bonds);
-      next_snap += snap_dt;
+      L.next_snap += snap_dt;
     }
     const double now = elapsed();
     if (!opt.quiet && (now - last_progress >= spec.progress_interval || done)) {
       const double frac = std::clamp(c.progress(s), 0.0, 1.0);
       const double sps = (s.step - last_progress_step) / std::max(now - last_progress, 1e-9);
-      const double eta = frac > 0 ? now * (1 - frac) / frac : -1;
+      const double eta = frac > frac0 ? (1 - frac) * now / (frac - frac0) : -1;  // from this session's pace
       char buf[256];
       std::snprintf(buf, sizeof buf, "[%-8s] t = %.5e s  %5.1f %%  step %ld  %.3g steps/s  ETA %s", c.phase().c_str(),
                     s.time, 100 * frac, s.step, sps, hms(eta).c_str());
       log << buf << "\n" << std::flush;
       last_progress = now;
       last_progress_step = s.step;
+      res.run_info("wall_time_s", total_wall());
       res.flush();
+    }
+    // Checkpoints at the end of a step that passed the monitor: a resumed run starts with the next step.
+    if (checked && (stop_now || (opt.checkpoint_every_s > 0 && now - last_checkpoint >= opt.checkpoint_every_s))) save_checkpoint();
+    if (stop_now) {
+      outcome.exit_code = signal_now ? 128 + signal_now : kExitStoppedAtStep;
+      outcome.wall_seconds = total_wall();
+      outcome.diagnosis = signal_now ? "stopped by signal " + std::to_string(signal_now) : "stopped at step " + std::to_string(s.step) + " as asked";
+      res.summary({{"interrupted", 1}, {"interrupted_at_step", double(s.step)}, {"interrupted_at_time_s", s.time}},
+                  {{"resume", "granupress resume " + opt.out_dir}});
+      outcome.columns = res.columns();
+      outcome.rows = res.rows();
+      log << "\n" << outcome.diagnosis << " at t = " << s.time << " s; checkpoint " << ckpt_path << "\n"
+          << "continue with:  granupress resume " << opt.out_dir << "\n";
+      return outcome;
     }
   }
   res.snapshot(s.time, s.p, "final", &s.bonds);
-  outcome.wall_seconds = elapsed();
-  std::map<std::string, double> values{{"wall_time_s", outcome.wall_seconds}, {"steps", double(s.step)},
-                                       {"time_step_s", s.dt}, {"neighbor_rebuilds", double(s.search.rebuilds)}};
+  outcome.wall_seconds = total_wall();
+  std::map<std::string, double> values{{"steps", double(s.step)}, {"time_step_s", s.dt},
+                                       {"neighbor_rebuilds", double(s.search.rebuilds)}};
   std::ostringstream sum;
   c.summary(s, values, sum);
   values["mass_scale"] = s.mass_scale;
@@ -474,16 +557,41 @@ RunOutcome run_scene(const SceneSpec& spec, BuiltScene& b, const RunOptions& opt
       text["granule_moisture_percent"] = o.str();
     }
   }
+  // The wall time goes to /run_info, not /summary: /summary is the same for two identical runs.
+  res.run_info("wall_time_s", outcome.wall_seconds);
+  res.run_info("resumes", L.resumes);
   res.summary(values, text);
+  values["wall_time_s"] = outcome.wall_seconds;
   outcome.summary = values;
   outcome.columns = res.columns();
   outcome.rows = res.rows();
+  // Finished: a checkpoint of this run is no longer needed (it can be as large as the state).
+  std::error_code ec;
+  std::filesystem::remove(ckpt_path, ec);
   log << "\nsummary\n" << sum.str();
   log << "  " << s.p.size() << " particles, " << s.step << " steps of " << s.dt << " s, " << s.search.rebuilds
       << " neighbour rebuilds, run time " << hms(outcome.wall_seconds) << " (" << std::setprecision(4) << outcome.wall_seconds
-      << " s)\n";
+      << " s)" << (L.resumes ? ", over " + std::to_string(L.resumes + 1) + " sessions" : "") << "\n";
   log << "  results: " << res.h5_path() << ", " << res.dir() << "/series.csv, " << res.dir() << "/snapshots.xdmf\n";
   return outcome;
+}
+
+RunOutcome resume_run(const std::string& dir, RunOptions opt, int threads, MakeController make_controller, std::ostream& log) {
+  const Checkpoint ck = read_checkpoint(dir + "/checkpoint.h5");
+  if (ck.git_commit != kGitCommit)
+    log << "note: the checkpoint was written by granupress " << ck.version << " (" << ck.git_commit << "), this is " << kVersion
+        << " (" << kGitCommit << ")\n";
+  omp_set_num_threads(threads > 0 ? threads : ck.threads);
+  if (threads > 0 && threads != ck.threads)
+    log << "note: resuming on " << threads << " threads, the run had " << ck.threads
+        << ": the results differ from an uninterrupted run by round-off (the order of additions)\n";
+  const SceneSpec spec = read_scene_text(ck.scene_text, ck.scene_file);
+  BuiltScene b = build_scene(spec, make_controller(spec));
+  restore_state(dir + "/checkpoint.h5", b.sys);
+  b.controller->load_state(ck.controller);
+  opt.out_dir = dir;
+  if (opt.checkpoint_every_s < 0) opt.checkpoint_every_s = ck.checkpoint_every_s;
+  return run_scene(spec, b, opt, log, &ck);
 }
 
 }  // namespace gp

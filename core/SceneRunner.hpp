@@ -50,7 +50,17 @@ void describe(const SceneSpec& spec, const BuiltScene& b, std::ostream& out, con
 struct RunOptions {
   std::string out_dir = "out";
   bool quiet = false;
+  double checkpoint_every_s = 0;  // wall-clock seconds between checkpoints (0: only on a signal)
+  long stop_at_step = -1;         // write a checkpoint and stop after this step (tests, diagnostics)
 };
+
+// Exit codes of a run: 0 done, 2 bad input, 3 unstable, 4 stopped at --stop-at-step with a
+// checkpoint, 128 + signal number when SIGINT or SIGTERM stopped it (checkpoint written).
+inline constexpr int kExitStoppedAtStep = 4;
+
+// SIGINT and SIGTERM ask a running scene to write a checkpoint and results, then stop; a second
+// signal kills at once (the files of the last flush stay whole).
+void install_stop_signals();
 
 struct RunOutcome {
   int exit_code = 0;
@@ -61,7 +71,17 @@ struct RunOutcome {
   std::vector<std::vector<double>> rows;
 };
 
-RunOutcome run_scene(const SceneSpec& spec, BuiltScene& b, const RunOptions& opt, std::ostream& log);
+struct Checkpoint;
+// Runs a built scene; with `from`, continues the run saved in that checkpoint (its state already
+// restored into b by resume_run).
+RunOutcome run_scene(const SceneSpec& spec, BuiltScene& b, const RunOptions& opt, std::ostream& log,
+                     const Checkpoint* from = nullptr);
+
+// Continues the run whose checkpoint is DIR/checkpoint.h5, writing into DIR. threads <= 0: the
+// checkpoint's thread count (bit-for-bit continuation); checkpoint_every_s < 0: the checkpoint's.
+// make_controller: the scene types' factory (scenes/SceneTypes.hpp).
+using MakeController = std::unique_ptr<SceneController> (*)(const SceneSpec&);
+RunOutcome resume_run(const std::string& dir, RunOptions opt, int threads, MakeController make_controller, std::ostream& log);
 
 
 }  // namespace gp

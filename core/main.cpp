@@ -8,6 +8,7 @@
 #include "Version.hpp"
 #include "core/Benchmark.hpp"
 #include "core/Calibration.hpp"
+#include "core/Checkpoint.hpp"
 #include "core/FitCommand.hpp"
 #include "core/JsonReader.hpp"
 #include "core/PlotScript.hpp"
@@ -25,7 +26,8 @@ enum Exit { kOk = 0, kOther = 1, kBadInput = 2, kUnstable = 3 };
 
 int main(int argc, char** argv) {
   CLI::App app{"granupress: discrete element simulation of granule compaction in a die.\n"
-               "Exit codes: 0 success, 2 bad input, 3 run stopped because it went unstable, 1 anything else."};
+               "Exit codes: 0 success, 2 bad input, 3 run stopped because it went unstable, 4 stopped at --stop-at-step "
+               "(checkpoint written), 130/143 stopped by SIGINT/SIGTERM (checkpoint written), 1 anything else."};
   app.set_version_flag("--version", std::string("granupress ") + gp::kVersion + " (" + gp::kGitCommit + ")");
   app.require_subcommand(1);
 
@@ -37,6 +39,22 @@ int main(int argc, char** argv) {
   run->add_option("--out", out, "Output folder (results.h5, series.csv, snapshots.xdmf)")->capture_default_str();
   run->add_option("--threads", threads, "OpenMP threads (default: all cores)");
   run->add_flag("--quiet", quiet, "No progress lines");
+  std::string checkpoint_every;
+  long stop_at_step = -1;
+  run->add_option("--checkpoint-every", checkpoint_every,
+                  "Write OUT/checkpoint.h5 this often (wall clock: 30s, 10m, 2h); SIGINT/SIGTERM always write one");
+  run->add_option("--stop-at-step", stop_at_step, "Write a checkpoint after this step and stop (exit code 4)")
+      ->check(CLI::Range(0L, 1L << 62));
+
+  std::string resume_dir;
+  auto* resume = app.add_subcommand("resume", "Continue a run from DIR/checkpoint.h5 (written by --checkpoint-every, Ctrl-C "
+                                              "or SIGTERM), into the same folder.");
+  resume->add_option("dir", resume_dir, "The run's output folder")->required();
+  resume->add_option("--threads", threads, "OpenMP threads (default: the run's own, which continues it bit for bit)");
+  resume->add_option("--checkpoint-every", checkpoint_every, "Checkpoint interval (default: the run's own)");
+  resume->add_option("--stop-at-step", stop_at_step, "Write a checkpoint after this step and stop (exit code 4)")
+      ->check(CLI::Range(0L, 1L << 62));
+  resume->add_flag("--quiet", quiet, "No progress lines");
 
   auto* check = app.add_subcommand("check", "Validate a scene and print what the run will be (counts, models, time steps, cost).");
   check->add_option("scene", scene, "Scene file (JSON)")->required();
@@ -130,6 +148,15 @@ int main(int argc, char** argv) {
     return app.exit(e) == 0 ? kOk : kBadInput;
   }
   if (threads > 0) omp_set_num_threads(threads);
+  double checkpoint_s = 0;
+  if (!checkpoint_every.empty()) {
+    try {
+      checkpoint_s = gp::parse_duration_seconds(checkpoint_every);
+    } catch (const std::invalid_argument& e) {
+      std::cerr << "error: --checkpoint-every " << e.what() << "\n";
+      return kBadInput;
+    }
+  }
 
   try {
     if (*plot) return gp::run_plot_script(plot_file, plot_out);
@@ -146,8 +173,18 @@ int main(int argc, char** argv) {
       gp::RunOptions opt;
       opt.out_dir = out;
       opt.quiet = quiet;
-      const gp::RunOutcome r = gp::run_scene(spec, b, opt, std::cout);
-      return r.exit_code == 3 ? kUnstable : r.exit_code;
+      opt.checkpoint_every_s = checkpoint_s;
+      opt.stop_at_step = stop_at_step;
+      gp::install_stop_signals();
+      return gp::run_scene(spec, b, opt, std::cout).exit_code;
+    }
+    if (*resume) {
+      gp::RunOptions opt;
+      opt.quiet = quiet;
+      opt.checkpoint_every_s = checkpoint_every.empty() ? -1 : checkpoint_s;
+      opt.stop_at_step = stop_at_step;
+      gp::install_stop_signals();
+      return gp::resume_run(resume_dir, opt, threads, gp::make_scene_controller, std::cout).exit_code;
     }
     if (*bench) return gp::run_benchmark(bo, std::cout);
     if (*fit) {

@@ -69,6 +69,27 @@ void DiePressingScene::start(System& s) {
   est_total_ = d_.settle_max_time + 2 * 0.6 * (top - floor_z_) * std::max(d_.target_strain, 0.3) / d_.punch_speed + d_.hold_time;
 }
 
+void DiePressingScene::save_state(std::vector<double>& out) const {
+  out = {gravity_.x, gravity_.y, gravity_.z, double(int(phase_)), area_, h0_, z0_, floor_z_, t_press_, est_total_,
+         max_stress_, strain_at_max_, settle_time_, settle_vmax_, mean_diameter_, mean_density_, punch_work_, last_strain_,
+         last_stress_, max_inertial_, strain_at_max_inertial_, at_stress_.strain, at_stress_.density_wet,
+         at_stress_.density_dry, at_stress_.porosity, double(stress_at_.size())};
+  out.insert(out.end(), stress_at_.begin(), stress_at_.end());
+}
+
+void DiePressingScene::load_state(const std::vector<double>& in) {
+  StateReader get(in);
+  gravity_.x = get(); gravity_.y = get(); gravity_.z = get();
+  phase_ = Phase(int(get()));
+  area_ = get(); h0_ = get(); z0_ = get(); floor_z_ = get(); t_press_ = get(); est_total_ = get();
+  max_stress_ = get(); strain_at_max_ = get(); settle_time_ = get(); settle_vmax_ = get(); mean_diameter_ = get();
+  mean_density_ = get(); punch_work_ = get(); last_strain_ = get(); last_stress_ = get(); max_inertial_ = get();
+  strain_at_max_inertial_ = get();
+  at_stress_.strain = get(); at_stress_.density_wet = get(); at_stress_.density_dry = get(); at_stress_.porosity = get();
+  stress_at_.assign(std::size_t(get()), 0.0);
+  for (double& v : stress_at_) v = get();
+}
+
 double DiePressingScene::strain(const System& s) const {
   if (phase_ == Phase::Settle || h0_ <= 0) return 0;
   return (z0_ - s.walls[punch_].point.z) / h0_;

@@ -23,6 +23,8 @@ class DiePressingScene final : public SceneController {
   double expected_duration() const override;
   double expected_impact_speed(const System& s) const override;
   void summary(const System& s, std::map<std::string, double>& values, std::ostream& out) const override;
+  void save_state(std::vector<double>& out) const override;
+  void load_state(const std::vector<double>& in) override;
 
   double strain(const System& s) const;
   double stress(const System& s) const;

@@ -19,6 +19,11 @@ class GranuleCrushScene final : public SceneController {
   double expected_duration() const override { return c_.max_displacement / c_.plate_speed; }
   double expected_impact_speed(const System&) const override { return 2 * c_.plate_speed; }
   void summary(const System& s, std::map<std::string, double>& values, std::ostream& out) const override;
+  void save_state(std::vector<double>& out) const override { out = {z0_, peak_force_, disp_at_peak_}; }
+  void load_state(const std::vector<double>& in) override {
+    StateReader get(in);
+    z0_ = get(); peak_force_ = get(); disp_at_peak_ = get();
+  }
 
  private:
   double displacement(const System& s) const;

@@ -18,6 +18,7 @@ gp_test(test_core core/test_neighbor_list.cpp core/test_bed_physics.cpp core/tes
 gp_test(test_scenes scenes/test_scene_validation.cpp scenes/test_fuzz_regressions.cpp)
 gp_test(test_porcelain scenes/test_porcelain_pressing.cpp)
 gp_test(test_sweep core/test_sweep.cpp)
+gp_test(test_checkpoint core/test_checkpoint.cpp)
 gp_test(test_fit core/test_fit_law.cpp core/test_calibration.cpp)
 gp_test(test_generators generators/test_granule_packing.cpp generators/test_bond_generator.cpp generators/test_granule_template.cpp
   generators/test_granule_placement.cpp)
@@ -25,4 +26,7 @@ gp_test(test_generators generators/test_granule_packing.cpp generators/test_bond
 # The plotting script (core/plot.py, driven by `granupress plot`): figures of a run and of a sweep.
 add_test(NAME "Plot script writes the figures of a run and of a sweep, and refuses bad files"
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/core/test_plot.sh ${CMAKE_SOURCE_DIR}/core/plot.py)
+# SIGTERM / SIGINT write a checkpoint and resume to identical results; kill -9 leaves readable files.
+add_test(NAME "Signals stop a run with a checkpoint that resumes to identical results; kill -9 leaves readable results"
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/core/test_interrupt.sh $<TARGET_FILE:granupress>)
 add_subdirectory(dyssol)

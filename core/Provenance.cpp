@@ -1,0 +1,83 @@
+#include "core/Provenance.hpp"
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+namespace gp {
+
+namespace {
+// JSON has no infinity: "never" bond limits are written as null.
+nlohmann::json number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+nlohmann::json vec(const Vec3& v) { return nlohmann::json::array({v.x, v.y, v.z}); }
+}  // namespace
+
+std::string settings_used_json(const SceneSpec& spec, const BuiltScene& b, int threads) {
+  using nlohmann::json;
+  const System& s = b.sys;
+  json j;
+  j["type"] = spec.type;
+  j["threads"] = threads;
+  j["particles"] = s.p.size();
+  j["bonds"] = s.bonds.size();
+  j["contact_model"] = spec.contact_model;
+  j["rolling_model"] = spec.rolling_model;
+  j["clip_attractive"] = spec.clip_attractive;
+  j["bond_model"] = spec.bond_model;
+  j["gravity_m_s2"] = vec(spec.gravity);
+  json mats = json::array();
+  for (std::size_t m = 0; m < s.materials.size(); ++m) {
+    const Material& x = s.materials[m];
+    json o{{"name", x.name}, {"density_kg_m3", x.density}, {"young_Pa", x.young}, {"poisson", x.poisson}};
+    if (!s.material_base.empty()) o["copy_of"] = s.material_base[m];
+    mats.push_back(o);
+  }
+  j["materials"] = mats;
+  json inter = json::array();
+  for (int a = 0; a < s.interactions.n; ++a)
+    for (int c = a; c < s.interactions.n; ++c) {
+      if (!s.interactions.has(a, c)) continue;
+      const Interaction& x = s.interactions.get(a, c);
+      inter.push_back({{"materials", {a, c}}, {"restitution", x.restitution}, {"sliding_friction", x.sliding_friction},
+                       {"rolling_friction", x.rolling_friction}, {"kn_N_m", x.kn}, {"ks_N_m", x.ks}});
+    }
+  j["interactions"] = inter;
+  json bm = json::array();
+  for (const BondMaterial& x : s.bond_materials)
+    bm.push_back({{"name", x.name}, {"young_Pa", x.young}, {"poisson", x.poisson}, {"normal_strength_Pa", number(x.normal_strength)},
+                  {"shear_strength_Pa", number(x.shear_strength)}, {"yield_strength_Pa", number(x.yield_strength)},
+                  {"compression_yield_ratio", x.compression_yield_ratio}, {"tangential_yield_Pa", number(x.tangential_yield)},
+                  {"fracture_strain_tension", number(x.fracture_strain_tension)},
+                  {"fracture_strain_compression", number(x.fracture_strain_compression)}});
+  j["bond_materials"] = bm;
+  if (spec.moisture) {
+    j["moisture"] = {{"dry_basis_X", spec.moisture->X}, {"percent", spec.moisture->law_percent(spec.moisture->X)},
+                     {"basis", spec.moisture->wet_basis ? "wet" : "dry"}, {"clamp", spec.moisture->clamp},
+                     {"granule_std_percent", spec.moisture->granule_std_percent}, {"parameters_used", spec.moisture_record}};
+    if (!b.granule_moisture_percent.empty()) j["moisture"]["granule_percent"] = b.granule_moisture_percent;
+  }
+  j["time_step"] = {{"chosen_s", b.ts.chosen}, {"fraction_of_limit", b.ts.fraction}, {"limit_s", b.ts.critical},
+                    {"rayleigh_s", b.ts.rayleigh}, {"contact_time_s", b.ts.contact_time}, {"impact_speed_m_s", b.ts.impact_speed},
+                    {"bond_axial_s", number(b.ts.bond_axial)}, {"bond_rotational_s", number(b.ts.bond_rotational)}};
+  j["mass_scale"] = s.mass_scale;
+  j["skin_m"] = s.search.skin;
+  j["monitor"] = {{"max_overlap_fraction", spec.max_overlap_fraction}, {"every_steps", spec.monitor_every}};
+  j["output"] = {{"series_interval_s", spec.series_interval}, {"snapshot_interval_s", spec.snapshot_interval},
+                 {"progress_interval_s", spec.progress_interval}};
+  json walls = json::array();
+  for (const Wall& w : s.walls) walls.push_back({{"name", w.name}, {"material", w.material}, {"stages", w.motion.stages.size()}});
+  j["walls"] = walls;
+  if (spec.die_pressing) {
+    const DiePressingSpec& d = *spec.die_pressing;
+    j["die_pressing"] = {{"punch_speed_m_s", d.punch_speed}, {"target_strain", d.target_strain}, {"target_stress_Pa", d.target_stress},
+                         {"hold_time_s", d.hold_time}, {"withdraw", d.withdraw}, {"withdraw_speed_m_s", d.withdraw_speed},
+                         {"settle_max_time_s", d.settle_max_time}, {"settle_min_time_s", d.settle_min_time},
+                         {"settle_speed_m_s", d.settle_speed}, {"settle_gravity_factor", d.settle_gravity_factor},
+                         {"report_strains", d.report_strains}, {"report_stress_Pa", d.report_stress}};
+  }
+  if (spec.crush)
+    j["granule_crush"] = {{"plate_speed_m_s", spec.crush->plate_speed}, {"max_displacement_m", spec.crush->max_displacement}};
+  if (spec.type == "generic") j["stop_time_s"] = spec.stop_time;
+  return j.dump(1);
+}
+
+}  // namespace gp

@@ -1,0 +1,14 @@
+// Provenance: the settings a run actually used, after defaults, moisture tables and swelling were
+// applied, as one JSON document (written into results.h5 and checkpoints), so any result can be rerun
+// and checked: materials, interactions and bond materials as the force code sees them, the models,
+// the time step and its limits, mass scaling, skin, monitor limits, output intervals, scene settings.
+#pragma once
+#include <string>
+
+#include "core/SceneRunner.hpp"
+
+namespace gp {
+
+std::string settings_used_json(const SceneSpec& spec, const BuiltScene& b, int threads);
+
+}  // namespace gp

@@ -1,0 +1,81 @@
+#!/usr/bin/env bash
+# Signals and crashes, through the command line, on tests/data/small_press.json (seconds):
+#  1. SIGTERM and SIGINT during a run: exit 143 / 130, the message says how to resume, a checkpoint and
+#     a readable results.h5 (summary "interrupted") are left; `granupress resume` finishes the run, and
+#     its series.csv is byte-identical to that of the run left alone.
+#  2. kill -9 at random moments (flushing every 0.02 s, a snapshot every few steps): results.h5 opens,
+#     every series has the same length, every snapshot link resolves, series.csv parses.
+#   tests/core/test_interrupt.sh path/to/granupress      (PYTHON overrides /usr/bin/python3)
+set -u
+bin=${1:?usage: test_interrupt.sh path/to/granupress}
+here=$(cd "$(dirname "$0")" && pwd)
+scene=$here/../data/small_press.json
+py=${PYTHON:-/usr/bin/python3}
+if [ ! -x "$py" ] || ! "$py" -c 'import h5py, numpy' 2>/dev/null; then
+  echo "SKIP: $py lacks h5py or numpy"
+  exit 0
+fi
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+fails=0
+fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
+
+"$bin" run "$scene" --out "$tmp/whole" --threads 1 --quiet > "$tmp/whole.log" 2>&1 || { cat "$tmp/whole.log"; fail "the uninterrupted run failed"; exit 1; }
+
+# Waits until the run has written its first progress flush, then sends the signal.
+interrupt() {  # signal name, expected exit code
+  local sig=$1 want=$2 dir=$tmp/$1
+  "$bin" run "$scene" --out "$dir" --threads 1 > "$tmp/$sig.log" 2>&1 &
+  local pid=$!
+  for _ in $(seq 1 200); do grep -q "step" "$tmp/$sig.log" 2>/dev/null && break; sleep 0.05; done
+  sleep 1
+  kill -"$sig" "$pid"
+  wait "$pid"
+  local rc=$?
+  [ "$rc" -eq "$want" ] || fail "$sig: exit code $rc, expected $want"
+  grep -q "continue with:  granupress resume $dir" "$tmp/$sig.log" || fail "$sig: no resume instruction in the output"
+  [ -f "$dir/checkpoint.h5" ] || fail "$sig: no checkpoint"
+  "$py" - "$dir/results.h5" <<'PY' || fail "$sig: results.h5 after the signal is not readable or not marked interrupted"
+import sys, h5py
+with h5py.File(sys.argv[1], "r") as f:
+    assert f["summary"].attrs["interrupted"] == 1
+    assert len(f["series/time_s"]) > 1
+PY
+  "$bin" resume "$dir" --quiet > "$tmp/$sig.resume.log" 2>&1 || { cat "$tmp/$sig.resume.log"; fail "$sig: resume failed"; return; }
+  cmp -s "$tmp/whole/series.csv" "$dir/series.csv" || fail "$sig: the resumed run's series.csv differs from the uninterrupted run's"
+  echo "ok: $sig -> exit $rc, resumed, series identical"
+}
+interrupt TERM 143
+interrupt INT 130
+
+# kill -9: a scene that flushes and snapshots often, so that kills land inside writes.
+"$py" - "$scene" "$tmp/often.json" <<'PY'
+import json, sys
+j = json.load(open(sys.argv[1]))
+j["output"] = {"series_interval_s": 1e-6, "snapshot_interval_s": 2e-5, "progress_interval_s": 0.02}
+json.dump(j, open(sys.argv[2], "w"))
+PY
+for k in $(seq 1 8); do
+  dir=$tmp/kill$k
+  "$bin" run "$tmp/often.json" --out "$dir" --threads 1 > /dev/null 2>&1 &
+  pid=$!
+  # A random moment between 0.3 and 2.3 s.
+  sleep "$(awk -v s="$RANDOM" 'BEGIN { srand(s); printf "%.3f", 0.3 + 2 * rand() }')"
+  kill -9 "$pid" 2>/dev/null
+  wait "$pid" 2>/dev/null
+  "$py" - "$dir" <<'PY' || fail "kill -9 number $k left unreadable results in $dir"
+import sys, csv, h5py
+d = sys.argv[1]
+with h5py.File(d + "/results.h5", "r") as f:
+    lengths = {len(f["series"][c]) for c in f["series"]}
+    assert len(lengths) == 1 and min(lengths) >= 1, lengths
+    for s in f["snapshots"]:
+        assert f["snapshots"][s]["position_m"].shape[1] == 3
+    assert "scene_json" in f.attrs and "settings_used_json" in f.attrs
+rows = list(csv.reader(open(d + "/series.csv")))
+assert len(rows) >= 2 and all(len(r) == len(rows[0]) for r in rows)
+print("ok: kill -9 after", lengths.pop(), "rows,", len(rows) - 1, "in series.csv")
+PY
+done
+
+[ "$fails" -eq 0 ] && echo "PASS" || { echo "$fails failure(s)"; exit 1; }
