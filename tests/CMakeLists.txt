@@ -29,4 +29,7 @@ add_test(NAME "Plot script writes the figures of a run and of a sweep, and refus
 # SIGTERM / SIGINT write a checkpoint and resume to identical results; kill -9 leaves readable files.
 add_test(NAME "Signals stop a run with a checkpoint that resumes to identical results; kill -9 leaves readable results"
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/core/test_interrupt.sh $<TARGET_FILE:granupress>)
+# Two identical runs write identical files (outside /run_info); results.h5 records the settings used.
+add_test(NAME "Identical runs write identical files; results record the scene, version and the settings used"
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/core/test_determinism.sh $<TARGET_FILE:granupress>)
 add_subdirectory(dyssol)
