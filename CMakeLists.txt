@@ -88,7 +88,7 @@ file(GLOB GP_CORE_SRC CONFIGURE_DEPENDS core/*.cpp models/*.cpp generators/*.cpp
 list(REMOVE_ITEM GP_CORE_SRC ${CMAKE_SOURCE_DIR}/core/main.cpp)
 add_library(granupress_lib STATIC ${GP_CORE_SRC})
 target_include_directories(granupress_lib PUBLIC ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated ${HDF5_INCLUDE_DIRS})
-target_link_libraries(granupress_lib PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX ${HDF5_C_LIBRARIES} CLI11::CLI11 NLopt::nlopt)
+target_link_libraries(granupress_lib PUBLIC Eigen3::Eigen SUNDIALS::cvode_shared nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX ${HDF5_C_LIBRARIES} CLI11::CLI11 NLopt::nlopt)
 target_compile_options(granupress_lib PRIVATE ${GP_WARN})
 # GCC 12 warns inside its own AVX-512 intrinsics when Eigen's dense solvers are built with
 # -march=native (a false positive in avx512fintrin.h, not in our code).

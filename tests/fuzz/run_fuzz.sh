@@ -18,13 +18,19 @@ cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_C_COMPILER="$cc
   || { cat "$build.log"; exit 1; }
 cmake --build "$build" -j"$(nproc)" --target fuzz_scene >> "$build.log" 2>&1 || { tail -30 "$build.log"; exit 1; }
 corpus="$build/fuzz-corpus"
-mkdir -p "$corpus" tests/fuzz/regressions
-seeds=$(find scenes tests/data -name '*.json' | sort)
+seeds="$build/fuzz-seeds"
+mkdir -p "$corpus" "$seeds" tests/fuzz/regressions
+# libFuzzer takes folders: the seeds are every shipped scene and test scene.
+find scenes tests/data -name '*.json' -exec cp {} "$seeds/" \;
+before=$(ls tests/fuzz/regressions | wc -l)
 rc=0
 "$build/tests/fuzz/fuzz_scene" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len=65536 \
-  -artifact_prefix=tests/fuzz/regressions/ -print_final_stats=1 "$corpus" $seeds 2>&1 | tail -25 || rc=$?
-if [ "$rc" -ne 0 ]; then
-  echo "run_fuzz: a finding was written to tests/fuzz/regressions/ (exit $rc)"
+  -artifact_prefix=tests/fuzz/regressions/ -print_final_stats=1 "$corpus" "$seeds" > "$build/fuzz.log" 2>&1 || rc=$?
+grep -E "^#[0-9]+.*DONE|stat::number_of_executed_units|stat::peak_rss_mb|ERROR|SUMMARY" "$build/fuzz.log" | tail -8
+after=$(ls tests/fuzz/regressions | wc -l)
+if [ "$rc" -ne 0 ] || [ "$after" -ne "$before" ]; then
+  tail -40 "$build/fuzz.log"
+  echo "run_fuzz: finding(s) in tests/fuzz/regressions/ (exit $rc): commit them and fix the bug"
   exit 1
 fi
 echo "run_fuzz: no finding in $seconds s"

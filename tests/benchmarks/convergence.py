@@ -1,0 +1,48 @@
+#!/usr/bin/env python3
+"""Order of convergence of granupress's integrator against SUNDIALS CVODE reference solutions.
+
+Runs the reference tests (tests/models/test_reference_solutions.cpp) with GP_CONVERGENCE_CSV set,
+then plots error against time step on log-log axes with slopes 1 and 2 for comparison.
+    tests/benchmarks/convergence.py BUILD_DIR OUT_DIR
+Writes OUT_DIR/convergence.csv and OUT_DIR/convergence.png; prints the fitted orders.
+"""
+import csv
+import os
+import subprocess
+import sys
+
+import matplotlib
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+import numpy as np
+
+build, out = sys.argv[1], sys.argv[2]
+os.makedirs(out, exist_ok=True)
+path = os.path.join(out, "convergence.csv")
+if os.path.exists(path):
+    os.remove(path)
+here = os.path.dirname(os.path.abspath(__file__))
+subprocess.run([os.path.join(build, "tests", "test_reference")], check=True, cwd=os.path.join(here, "..", ".."),
+               env=dict(os.environ, GP_CONVERGENCE_CSV=path), stdout=subprocess.DEVNULL)
+cases = {}
+for row in csv.DictReader(open(path)):
+    cases.setdefault(row["case"], []).append((float(row["fraction_of_limit"]), float(row["relative_error"])))
+labels = {"bonded_chain": "bonded chain, axial (smooth forces)", "hertz_impact_e1": "Hertz impact, e = 1",
+          "hertz_impact_e0.5": "Hertz impact, e = 0.5 (viscous damping)"}
+fig, ax = plt.subplots(figsize=(6.4, 4.8))
+for name, pts in cases.items():
+    f, e = np.array(pts).T
+    order = np.polyfit(np.log(f), np.log(e), 1)[0]
+    print(f"{name}: order {order:.2f}; error at 0.2 of the limit {np.interp(0.2, f[::-1], e[::-1]):.3g}")
+    ax.loglog(f, e, "o-", label=f"{labels.get(name, name)}: order {order:.2f}")
+f = np.array([0.0125, 0.8])
+for p, style in ((1, ":"), (2, "--")):
+    ax.loglog(f, 1e-3 * (f / 0.1) ** p, "k" + style, lw=0.8, label=f"slope {p}")
+ax.set_xlabel("time step / stable limit")
+ax.set_ylabel("position error / distance travelled")
+ax.set_title("velocity Verlet against CVODE (same force code)")
+ax.grid(True, which="both", alpha=0.3)
+ax.legend(fontsize=8)
+fig.tight_layout()
+fig.savefig(os.path.join(out, "convergence.png"), dpi=120)
+print("wrote", os.path.join(out, "convergence.png"))
