@@ -72,9 +72,13 @@ CalibrationSpec read_calibration(const std::string& path) {
                                  "; allowed: a scene file (its path relative to the calibration file)");
     } else {
       try {
-        s.base = json::parse(s.base_text);
-      } catch (const json::exception& e) {  // syntax errors, and numbers too large for a double (out_of_range)
-        d.errors.push_back(s.base_file + ": /: not valid JSON: " + e.what());
+        Diagnostics base_diag;  // syntax, out-of-range numbers, nesting depth
+        base_diag.file = s.base_file;
+        s.base = parse_json_text(s.base_text, base_diag);
+      } catch (const SceneError& e) {
+        std::string m = e.what();
+        while (!m.empty() && m.back() == '\n') m.pop_back();
+        d.errors.push_back(m);
       }
     }
   }

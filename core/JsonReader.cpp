@@ -292,9 +292,30 @@ void JsonObject::finish() {
   }
 }
 
-namespace {
-// Syntax errors, and numbers too large for a double (nlohmann's out_of_range), become d's error.
-json parse_or_report(const std::string& text, Diagnostics& d) {
+// Syntax errors, numbers too large for a double (nlohmann's out_of_range) and nesting deeper than
+// kMaxJsonDepth become d's error. The depth limit comes first: nlohmann's parser copes with any depth,
+// but printing or copying a value recurses, and 20,000 nested arrays overflow the stack (found by
+// the sanitizer run of the hostile-text test).
+json parse_json_text(const std::string& text, Diagnostics& d) {
+  int depth = 0;
+  bool in_string = false, escaped = false;
+  for (std::size_t k = 0; k < text.size(); ++k) {
+    const char c = text[k];
+    if (in_string) {
+      if (escaped) escaped = false;
+      else if (c == '\\') escaped = true;
+      else if (c == '"') in_string = false;
+      continue;
+    }
+    if (c == '"') in_string = true;
+    else if (c == '[' || c == '{') {
+      if (++depth > kMaxJsonDepth) {
+        d.error("", "nested more than " + std::to_string(kMaxJsonDepth) + " levels deep (at byte " + std::to_string(k) +
+                        "); allowed: at most " + std::to_string(kMaxJsonDepth));
+        d.throw_if_any();
+      }
+    } else if (c == ']' || c == '}') --depth;
+  }
   try {
     return json::parse(text);
   } catch (const json::exception& e) {
@@ -303,7 +324,6 @@ json parse_or_report(const std::string& text, Diagnostics& d) {
   }
   return {};
 }
-}  // namespace
 
 json parse_json_file(const std::string& path, Diagnostics& d) {
   bool ok = false;
@@ -312,7 +332,7 @@ json parse_json_file(const std::string& path, Diagnostics& d) {
     d.error("", "cannot open the file");
     d.throw_if_any();
   }
-  return parse_or_report(text, d);
+  return parse_json_text(text, d);
 }
 
 std::string read_text_file(const std::string& path, bool& ok) {
@@ -339,7 +359,7 @@ json parse_json_document(const std::string& path, const std::string& what, std::
   if (!ok) throw SceneError(path + ": cannot open the " + what + "\n");
   Diagnostics d;
   d.file = path;
-  return parse_or_report(text, d);
+  return parse_json_text(text, d);
 }
 
 }  // namespace gp

@@ -77,6 +77,10 @@ class JsonObject {
 };
 
 // Parses the file; a JSON syntax error becomes a SceneError naming line and column.
+// Parses JSON text, reporting bad syntax, out-of-range numbers and nesting deeper than kMaxJsonDepth
+// as d's error (thrown as SceneError).
+inline constexpr int kMaxJsonDepth = 64;
+json parse_json_text(const std::string& text, Diagnostics& d);
 json parse_json_file(const std::string& path, Diagnostics& d);
 
 // The file's text; ok is false when it cannot be opened.

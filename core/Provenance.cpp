@@ -76,6 +76,12 @@ std::string settings_used_json(const SceneSpec& spec, const BuiltScene& b, int t
   }
   if (spec.crush)
     j["granule_crush"] = {{"plate_speed_m_s", spec.crush->plate_speed}, {"max_displacement_m", spec.crush->max_displacement}};
+  if (spec.confined)
+    j["confined_compression"] = {{"lid_speed_m_s", spec.confined->lid_speed}, {"reference_pressure_Pa", spec.confined->reference_pressure},
+                                 {"unload", spec.confined->unload}, {"lateral_axis", spec.confined->lateral_axis == 0 ? "x" : "y"},
+                                 {"settle_max_time_s", spec.confined->settle_max_time}, {"settle_speed_m_s", spec.confined->settle_speed},
+                                 {"report_pressures_Pa", spec.confined->report_pressures},
+                                 {"fit_window_fraction", spec.confined->window_fraction}};
   if (spec.type == "generic") j["stop_time_s"] = spec.stop_time;
   return j.dump(1);
 }

@@ -506,6 +506,36 @@ CrushSpec read_crush(JsonObject& o, const SceneSpec& s) {
   return c;
 }
 
+ConfinedCompressionSpec read_confined(JsonObject& o, const SceneSpec& s) {
+  ConfinedCompressionSpec c;
+  c.box = o.string("box_wall");
+  int planes = 0;
+  for (const auto& w : s.walls)
+    if (w.name.rfind(c.box + "/", 0) == 0 && w.name.size() == c.box.size() + 3) ++planes;
+  if (planes != 6) o.diag().error(o.path() + "/box_wall", "\"" + c.box + "\" is not a wall of type \"box\"");
+  for (const auto& w : s.walls)
+    if (w.name == c.box + "/z+" && !w.motion.stages.empty())
+      o.diag().error(o.path() + "/box_wall", "the lid's motion is set by the scene: remove the box's \"motion\"");
+  if (auto st = o.object("settle")) {
+    c.settle_max_time = st->number("max_time_s", 0, kInf, c.settle_max_time, false, "s");
+    c.settle_min_time = st->number("min_time_s", 0, c.settle_max_time, std::min(c.settle_min_time, c.settle_max_time), false, "s");
+    c.settle_speed = st->number("speed_m_s", 0, kInf, c.settle_speed, true, "m/s");
+    st->finish();
+  }
+  c.lid_speed = o.number("lid_speed_m_s", 0, 1e3, std::nullopt, true, "m/s");
+  c.reference_pressure = o.number("reference_pressure_Pa", 0, kInf, c.reference_pressure, true, "Pa");
+  c.unload = o.boolean("unload", true);
+  c.lateral_axis = o.string("lateral_axis", {"x", "y"}, "x") == "x" ? 0 : 1;
+  if (o.has("report_pressures_Pa")) c.report_pressures = o.number_array("report_pressures_Pa", 1);
+  for (std::size_t k = 0; k < c.report_pressures.size(); ++k)
+    if (!(c.report_pressures[k] > 0 && c.report_pressures[k] <= c.reference_pressure))
+      o.diag().error(o.path() + "/report_pressures_Pa/" + std::to_string(k),
+                     "found " + num(c.report_pressures[k]) + "; allowed: > 0 and at most the reference pressure");
+  c.window_fraction = o.number("fit_window_fraction", 0, 0.5, c.window_fraction, true);
+  o.finish();
+  return c;
+}
+
 DiePressingSpec read_die_pressing(JsonObject& o, const SceneSpec& s) {
   DiePressingSpec d;
   const std::vector<std::string> names = wall_names(s);
@@ -552,19 +582,13 @@ DiePressingSpec read_die_pressing(JsonObject& o, const SceneSpec& s) {
 SceneSpec read_scene_text(const std::string& text, const std::string& name) {
   Diagnostics d;
   d.file = name;
-  json j;
-  try {
-    j = json::parse(text);
-  } catch (const json::exception& e) {  // syntax errors, and numbers too large for a double (out_of_range)
-    d.error("", std::string("not valid JSON: ") + e.what());
-    d.throw_if_any();
-  }
+  json j = parse_json_text(text, d);
   SceneSpec s;
   s.file = name;
   s.text = text;
   JsonObject root(&j, "", &d);
   d.throw_if_any();
-  s.type = root.string("scene", {"die_pressing", "crush", "generic"});
+  s.type = root.string("scene", {"die_pressing", "crush", "confined_compression", "generic"});
   s.description = root.string("description", {}, "");
   read_moisture(root, s);
   read_materials(root, s);
@@ -635,6 +659,9 @@ SceneSpec read_scene_text(const std::string& text, const std::string& name) {
   }
   if (s.type == "crush") {
     if (auto c = root.object("crush", true)) s.crush = read_crush(*c, s);
+  }
+  if (s.type == "confined_compression") {
+    if (auto c = root.object("confined_compression", true)) s.confined = read_confined(*c, s);
   }
   if (s.type == "die_pressing") {
     if (auto dp = root.object("die_pressing", true)) s.die_pressing = read_die_pressing(*dp, s);

@@ -34,6 +34,20 @@ struct DiePressingSpec {
   bool park_punch_above_bed = false;  // generated bed: lift the punch above it at the start
 };
 
+// Confined uniaxial compression in a rectangular box (seed 004, rapeseed): grains settle, the lid
+// (the box's top plane) moves down at constant speed until its pressure reaches the reference, then
+// moves back up. Lateral pressure is read on the box's faces normal to `lateral_axis`.
+struct ConfinedCompressionSpec {
+  std::string box;                 // name of a "box" wall: its planes box/x-, ..., box/z+ (the lid)
+  double settle_max_time = 0.5, settle_min_time = 0.02, settle_speed = 0.005;  // [s], [s], [m/s]
+  double lid_speed = 0.05;         // [m/s]
+  double reference_pressure = 1e5; // [Pa]
+  bool unload = true;
+  int lateral_axis = 0;            // 0: the x faces (the large faces of the paper's thin box), 1: y
+  std::vector<double> report_pressures{25e3, 50e3, 75e3, 100e3};  // summary: E and k at these [Pa]
+  double window_fraction = 0.1;    // local fits over +- this x the reference pressure
+};
+
 // One granule: generated (packing + bonds) or loaded from a template, placed at `center`.
 struct GranuleSource {
   std::optional<GranuleSpec> generate;
@@ -137,6 +151,7 @@ struct SceneSpec {
 
   std::optional<DiePressingSpec> die_pressing;
   std::optional<CrushSpec> crush;
+  std::optional<ConfinedCompressionSpec> confined;
 };
 
 // Reads and validates a scene file. Throws SceneError listing every problem.

@@ -459,12 +459,16 @@ SweepSpec read_sweep(const std::string& path) {
                                  "; allowed: a scene file (its path relative to the sweep file)");
     } else {
       try {
-        s.base = json::parse(s.base_text);
+        Diagnostics base_diag;  // syntax, out-of-range numbers, nesting depth
+        base_diag.file = s.base_file;
+        s.base = parse_json_text(s.base_text, base_diag);
         have_base = s.base.is_object();
         if (!have_base) d.error("/base_scene", "found \"" + base + "\": " + s.base_file + " holds " + shown(s.base) +
                                                    "; allowed: a scene file (a JSON object)");
-      } catch (const json::exception& e) {  // syntax errors, and numbers too large for a double (out_of_range)
-        d.errors.push_back(s.base_file + ": /: not valid JSON: " + e.what());
+      } catch (const SceneError& e) {
+        std::string m = e.what();
+        while (!m.empty() && m.back() == '\n') m.pop_back();
+        d.errors.push_back(m);
       }
     }
   }

@@ -1,0 +1,78 @@
+// Confined uniaxial compression (seed 004's test) on a small box of grains, in seconds: the lateral
+// pressure ratio lies between 0 and 1; frictional grains (mu = 0.5) transmit less of the vertical
+// pressure sideways than frictionless ones; for the frictional packing the ratio is near Jaky's
+// 1 - sin(phi) for the friction angles such packings have (stated tolerance below); unloading
+// leaves the lid pressure at zero; the effective modulus is positive.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <filesystem>
+#include <omp.h>
+#include <sstream>
+
+#include "core/JsonReader.hpp"
+#include "core/SceneRunner.hpp"
+#include "scenes/SceneTypes.hpp"
+
+using namespace gp;
+
+namespace {
+
+std::string scene(double mu) {
+  json j = {
+      {"scene", "confined_compression"},
+      {"materials", {{{"name", "grain"}, {"density_kg_m3", 1050}, {"young_Pa", 2e7}, {"poisson", 0.25}},
+                     {{"name", "steel"}, {"density_kg_m3", 7800}, {"young_Pa", 2.1e11}, {"poisson", 0.3}}}},
+      {"interactions", {{{"materials", {"grain", "grain"}}, {"restitution", 0.4}, {"sliding_friction", mu}},
+                        {{"materials", {"grain", "steel"}}, {"restitution", 0.4}, {"sliding_friction", 0.0}}}},
+      {"particles", {{"generator", "random_insertion"}, {"count", 700}, {"material", "grain"}, {"seed", 3},
+                     {"radius_m", {{"distribution", "uniform"}, {"min_m", 0.00045}, {"max_m", 0.0005}}},
+                     {"region", {{"type", "box"}, {"min_m", {0.0005, 0.0005, 0.0005}}, {"max_m", {0.0075, 0.0075, 0.04}}}}}},
+      {"walls", {{{"name", "box"}, {"type", "box"}, {"material", "steel"}, {"min_m", {0, 0, 0}}, {"max_m", {0.008, 0.008, 0.041}}}}},
+      {"time_step", {{"fraction_of_critical", 0.5}}},
+      {"confined_compression",
+       {{"box_wall", "box"}, {"settle", {{"max_time_s", 0.3}, {"min_time_s", 0.1}, {"speed_m_s", 0.01}}}, {"lid_speed_m_s", 0.05},
+        {"reference_pressure_Pa", 2e4}, {"report_pressures_Pa", {1e4, 2e4}}}},
+      {"output", {{"series_interval_s", 1e-4}}}};
+  return j.dump();
+}
+
+std::map<std::string, double> run(double mu, std::vector<std::vector<double>>* rows = nullptr) {
+  omp_set_num_threads(1);  // 700 grains: one thread is faster than two
+  const SceneSpec spec = read_scene_text(scene(mu), "confined_test.json");
+  BuiltScene b = build_scene(spec, make_scene_controller(spec));
+  RunOptions opt;
+  opt.out_dir = (std::filesystem::temp_directory_path() / ("gp_confined_mu" + std::to_string(int(mu * 10)))).string();
+  opt.quiet = true;
+  std::ostringstream log;
+  const RunOutcome r = run_scene(spec, b, opt, log);
+  INFO(log.str());
+  REQUIRE(r.exit_code == 0);
+  if (rows) *rows = r.rows;
+  return r.summary;
+}
+
+}  // namespace
+
+TEST_CASE("Confined compression: pressure ratio between 0 and 1, lower with friction, near 1 - sin(phi)",
+          "[scene][confined]") {
+  std::vector<std::vector<double>> rows;
+  const auto smooth = run(0.0), rough = run(0.5, &rows);
+  const double k0 = smooth.at("pressure_ratio_at_10kPa"), k5 = rough.at("pressure_ratio_at_10kPa");
+  INFO("sigma_l / sigma_z at 10 kPa: mu = 0: " << k0 << ", mu = 0.5: " << k5 << "; kL (tangent) " << smooth.at("kL_at_10kPa")
+                                               << ", " << rough.at("kL_at_10kPa"));
+  WARN("confined compression: pressure ratio at 10 kPa, mu = 0: " << k0 << ", mu = 0.5: " << k5);
+  CHECK(k0 > 0);
+  CHECK(k0 < 1);
+  CHECK(k5 > 0);
+  CHECK(k5 < k0 - 0.1);
+  // Jaky: K0 = 1 - sin(phi). Dense packings of spheres with mu = 0.5 have friction angles of about
+  // 22-30 degrees (e.g. Thornton 2000), K0 = 0.50-0.63: we allow 0.35-0.70.
+  CHECK(k5 > 0.35);
+  CHECK(k5 < 0.70);
+  CHECK(rough.at("effective_modulus_at_10kPa_Pa") > 0);
+  CHECK(rough.at("max_vertical_pressure_Pa") >= 2e4);
+  // Unloaded: the lid is back where loading began and carries (almost) nothing.
+  const auto& last = rows.back();
+  CHECK(last[4] < 0.02 * 2e4);
+}
