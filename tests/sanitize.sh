@@ -10,4 +10,8 @@ cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DGRANUPRESS_SANITIZE=O
 cmake --build "$build" -j"$(nproc)" >> "$build.log" 2>&1 || { tail -40 "$build.log"; exit 1; }
 slow="Settled bed|conserves total energy|Porcelain pressing|recovers a known|[Ss]weep|Plot script|Rolling resistance|unstable stops|Granule bed scene|paper|stopped and resumed|Signals stop|Identical runs|Confined compression"
 cd "$build"
-ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 ctest --output-on-failure -E "$slow"
+export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 ctest --output-on-failure -E "$slow|MPI ranks"
+# OpenMPI's own start-up allocations (in plugins it unloads at MPI_Finalize) are reported as leaks
+# of unknown modules: the MPI test runs with leak detection off, everything else still checked.
+ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 ctest --output-on-failure -R "MPI ranks"
