@@ -26,6 +26,13 @@ struct BondList {
 
   std::size_t size() const { return i.size(); }
 
+  // Frees the spare capacity left by growing the arrays (the generator adds bonds one by one).
+  void shrink_to_fit() {
+    i.shrink_to_fit(); j.shrink_to_fit(); diameter.shrink_to_fit(); length0.shrink_to_fit(); material.shrink_to_fit();
+    normal.shrink_to_fit(); tangential.shrink_to_fit(); torsion.shrink_to_fit(); bending.shrink_to_fit();
+    plastic_strain.shrink_to_fit(); broken.shrink_to_fit(); yielded.shrink_to_fit();
+  }
+
   void add(int a, int b, double d, double l0, int mat = 0) {
     if (a > b) { const int t = a; a = b; b = t; }
     i.push_back(a); j.push_back(b); diameter.push_back(d); length0.push_back(l0); material.push_back(mat);

@@ -27,6 +27,12 @@ struct Particles {
     r.reserve(n); m.reserve(n); inv_m.reserve(n); inv_inertia.reserve(n); material.reserve(n); id.reserve(n);
   }
 
+  // Frees the spare capacity left by growing the arrays (set-up adds particles one by one).
+  void shrink_to_fit() {
+    x.shrink_to_fit(); v.shrink_to_fit(); w.shrink_to_fit(); f.shrink_to_fit(); t.shrink_to_fit(); r.shrink_to_fit();
+    m.shrink_to_fit(); inv_m.shrink_to_fit(); inv_inertia.shrink_to_fit(); material.shrink_to_fit(); id.shrink_to_fit();
+  }
+
   // Adds a solid sphere of uniform density.
   void add(const Vec3& pos, double radius, double density, int mat, const Vec3& vel = {}) {
     constexpr double kPi = 3.14159265358979323846;

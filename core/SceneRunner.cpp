@@ -15,6 +15,7 @@
 #include "core/Checkpoint.hpp"
 #include "core/Integrator.hpp"
 #include "core/JsonReader.hpp"
+#include "core/MemoryUse.hpp"
 #include "core/MoistureSetup.hpp"
 #include "core/ParticleFile.hpp"
 #include "core/Provenance.hpp"
@@ -241,6 +242,8 @@ BuiltScene build_scene(const SceneSpec& spec, std::unique_ptr<SceneController> c
     d.throw_if_any();
   }
   s.bond_materials = spec.bond_materials;
+  s.p.shrink_to_fit();  // paper scale: 2.4 million bonds grown one by one leave ~100 B/bond unused
+  s.bonds.shrink_to_fit();
   std::vector<double> X_of_particle;
   if (spec.moisture && spec.granule_bed && spec.moisture->granule_std_percent > 0) {
     const std::vector<double> w = draw_granule_moisture(*spec.moisture, b.granules.size());
@@ -320,6 +323,7 @@ void describe(const SceneSpec& spec, const BuiltScene& b, std::ostream& out, con
   const double steps = T / b.ts.chosen;
   out << "duration     about " << T << " s simulated, " << std::setprecision(3) << steps << " steps\n";
   out << "skin         " << s.search.skin << " m\n";
+  out << "memory       " << memory_line(s) << " at set-up (pairs exist from the first step)\n";
   const double secs = steps * (double(s.p.size()) / est.particle_steps_per_s + double(s.bonds.size()) / est.bond_updates_per_s);
   out << "estimate     about " << hms(secs) << " on " << omp_get_max_threads() << " threads (cost model: "
       << est.particle_steps_per_s << " particle-steps/s" << (s.bonds.size() > 0 ? ", " : "")
@@ -560,6 +564,8 @@ RunOutcome run_scene(const SceneSpec& spec, BuiltScene& b, const RunOptions& opt
   // The wall time goes to /run_info, not /summary: /summary is the same for two identical runs.
   res.run_info("wall_time_s", outcome.wall_seconds);
   res.run_info("resumes", L.resumes);
+  res.run_info("state_bytes", double(memory_use(s).total()));
+  res.run_info("peak_resident_bytes", double(peak_resident_bytes()));
   res.summary(values, text);
   values["wall_time_s"] = outcome.wall_seconds;
   outcome.summary = values;
@@ -572,6 +578,8 @@ RunOutcome run_scene(const SceneSpec& spec, BuiltScene& b, const RunOptions& opt
   log << "  " << s.p.size() << " particles, " << s.step << " steps of " << s.dt << " s, " << s.search.rebuilds
       << " neighbour rebuilds, run time " << hms(outcome.wall_seconds) << " (" << std::setprecision(4) << outcome.wall_seconds
       << " s)" << (L.resumes ? ", over " + std::to_string(L.resumes + 1) + " sessions" : "") << "\n";
+  log << "  memory: " << memory_line(s) << "; peak resident " << std::setprecision(4)
+      << double(peak_resident_bytes()) / 1e6 << " MB\n";
   log << "  results: " << res.h5_path() << ", " << res.dir() << "/series.csv, " << res.dir() << "/snapshots.xdmf\n";
   return outcome;
 }
