@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "core/JsonReader.hpp"
 #include "core/System.hpp"
 
 namespace gp {
@@ -28,6 +29,28 @@ class SceneController {
   virtual void save_state(std::vector<double>& out) const = 0;
   virtual void load_state(const std::vector<double>& in) = 0;
 };
+
+// Helpers the scene types share.
+// The index of the wall called `name`; a SceneError naming the scene type when there is none.
+inline int find_wall(const System& s, const std::string& name, const std::string& scene) {
+  for (std::size_t i = 0; i < s.walls.size(); ++i)
+    if (s.walls[i].name == name) return int(i);
+  throw SceneError(scene + ": no wall named \"" + name + "\"\n");
+}
+// Height of the highest particle surface [m].
+inline double particles_top(const System& s) {
+  double top = -1e300;
+  for (std::size_t i = 0; i < s.p.size(); ++i) top = top > s.p.x[i].z + s.p.r[i] ? top : s.p.x[i].z + s.p.r[i];
+  return top;
+}
+// Gives a wall a new list of stages starting now, from where it is (a "move back" returns here).
+inline void restart_motion(Wall& w, std::vector<MotionStage> stages) {
+  w.initial_point = w.point;
+  w.motion.stages = std::move(stages);
+  w.motion.current = 0;
+  w.motion.stage_time = 0;
+  w.motion.stage_start = w.point;
+}
 
 // Reads numbers back in the order save_state wrote them; throws when the list is short.
 class StateReader {

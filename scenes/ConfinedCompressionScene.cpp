@@ -10,11 +10,7 @@
 namespace gp {
 
 namespace {
-int wall(const System& s, const std::string& name) {
-  for (std::size_t i = 0; i < s.walls.size(); ++i)
-    if (s.walls[i].name == name) return int(i);
-  throw SceneError("confined_compression: no wall named \"" + name + "\"\n");
-}
+int wall(const System& s, const std::string& name) { return find_wall(s, name, "confined_compression"); }
 // Slope of y on x by least squares over the points with x0 - w <= key <= x0 + w; NaN below 4 points.
 double local_slope(const std::vector<double>& key, const std::vector<double>& x, const std::vector<double>& y, double at,
                    double w) {
@@ -48,8 +44,7 @@ void ConfinedCompressionScene::start(System& s) {
   lx_ = s.walls[wall(s, c_.box + "/x+")].point.x - s.walls[wall(s, c_.box + "/x-")].point.x;
   ly_ = s.walls[wall(s, c_.box + "/y+")].point.y - s.walls[wall(s, c_.box + "/y-")].point.y;
   floor_z_ = s.walls[floor_].point.z;
-  double top = -1e300;
-  for (std::size_t i = 0; i < s.p.size(); ++i) top = std::max(top, s.p.x[i].z + s.p.r[i]);
+  const double top = particles_top(s);
   if (s.walls[lid_].point.z < top)
     throw SceneError("confined_compression: the box top (the lid) is at z = " + std::to_string(s.walls[lid_].point.z) +
                      " m, below the top of the particles (" + std::to_string(top) + " m): make the box taller\n");
@@ -58,8 +53,7 @@ void ConfinedCompressionScene::start(System& s) {
 
 double ConfinedCompressionScene::sample_height(const System& s) const {
   if (phase_ != Phase::Settle) return s.walls[lid_].point.z - floor_z_;
-  double top = -1e300;
-  for (std::size_t i = 0; i < s.p.size(); ++i) top = std::max(top, s.p.x[i].z + s.p.r[i]);
+  const double top = particles_top(s);
   return top - floor_z_;
 }
 
@@ -89,33 +83,29 @@ void ConfinedCompressionScene::row(const System& s, std::vector<double>& out) co
 }
 
 void ConfinedCompressionScene::begin_loading(System& s) {
-  double top = -1e300;
-  for (std::size_t i = 0; i < s.p.size(); ++i) top = std::max(top, s.p.x[i].z + s.p.r[i]);
+  const double top = particles_top(s);
   settle_time_ = s.time;
   h0_ = top - floor_z_;
   z0_ = top;
   porosity0_ = 1 - s.solid_volume / (lx_ * ly_ * h0_);
   Wall& lid = s.walls[lid_];
   lid.point.z = top;  // lowered onto the grains (it touched nothing above them)
-  lid.initial_point = lid.point;
-  lid.motion.stages.clear();
+  std::vector<MotionStage> stages;
   MotionStage load;
   load.kind = MotionStage::Kind::Move;
   load.velocity = {0, 0, -c_.lid_speed};
   load.until = MotionStage::Until::Force;
   load.value = c_.reference_pressure * lx_ * ly_;
   load.label = "load";
-  lid.motion.stages.push_back(load);
+  stages.push_back(load);
   if (c_.unload) {
     MotionStage back;
     back.kind = MotionStage::Kind::MoveBack;
     back.speed = c_.lid_speed;
     back.label = "unload";
-    lid.motion.stages.push_back(back);
+    stages.push_back(back);
   }
-  lid.motion.current = 0;
-  lid.motion.stage_time = 0;
-  lid.motion.stage_start = lid.point;
+  restart_motion(lid, std::move(stages));
   est_total_ = s.time + 2 * 0.05 * h0_ / c_.lid_speed;
   phase_ = Phase::Load;
   rebuild_neighbors(s);  // the lid jumped

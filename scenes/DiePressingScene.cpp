@@ -24,11 +24,6 @@ std::string fmt_stress(double pa) {  // kPa below 1 MPa, else MPa
   std::snprintf(b, sizeof b, "%.4g kPa", pa / 1e3);
   return b;
 }
-int find_wall(const System& s, const std::string& name) {
-  for (std::size_t i = 0; i < s.walls.size(); ++i)
-    if (s.walls[i].name == name) return int(i);
-  throw SceneError("die_pressing: no wall named \"" + name + "\"\n");
-}
 }  // namespace
 
 std::vector<std::string> DiePressingScene::columns() const {
@@ -42,13 +37,12 @@ std::vector<std::string> DiePressingScene::columns() const {
 void DiePressingScene::start(System& s) {
   gravity_ = s.gravity;
   s.gravity = gravity_ * d_.settle_gravity_factor;
-  die_ = find_wall(s, d_.die);
-  punch_ = find_wall(s, d_.punch);
-  floor_ = find_wall(s, d_.floor);
+  die_ = find_wall(s, d_.die, "die_pressing");
+  punch_ = find_wall(s, d_.punch, "die_pressing");
+  floor_ = find_wall(s, d_.floor, "die_pressing");
   area_ = kPi * s.walls[die_].radius * s.walls[die_].radius;
   floor_z_ = s.walls[floor_].point.z;
-  double top = -1e300;
-  for (std::size_t i = 0; i < s.p.size(); ++i) top = std::max(top, s.p.x[i].z + s.p.r[i]);
+  const double top = particles_top(s);
   if (d_.park_punch_above_bed && s.walls[punch_].point.z < top) {
     // A generated bed: its height is known only now. Park the punch one largest diameter above it.
     double rmax = 0;
@@ -98,8 +92,7 @@ double DiePressingScene::stress(const System& s) const { return s.walls[punch_].
 
 double DiePressingScene::compact_height(const System& s) const {
   if (phase_ != Phase::Settle) return s.walls[punch_].point.z - floor_z_;
-  double top = -1e300;
-  for (std::size_t i = 0; i < s.p.size(); ++i) top = std::max(top, s.p.x[i].z + s.p.r[i]);
+  const double top = particles_top(s);
   return top - floor_z_;
 }
 
@@ -143,16 +136,14 @@ void DiePressingScene::row(const System& s, std::vector<double>& out) const {
 }
 
 void DiePressingScene::begin_pressing(System& s) {
-  double top = -1e300;
-  for (std::size_t i = 0; i < s.p.size(); ++i) top = std::max(top, s.p.x[i].z + s.p.r[i]);
+  const double top = particles_top(s);
   settle_time_ = s.time;
   s.gravity = gravity_;
   h0_ = top - floor_z_;
   z0_ = top;
   Wall& punch = s.walls[punch_];
   punch.point.z = top;  // lowered onto the bed (it touched nothing above it)
-  punch.initial_point = punch.point;
-  punch.motion.stages.clear();
+  std::vector<MotionStage> stages;
   MotionStage press;
   press.kind = MotionStage::Kind::Move;
   press.velocity = {0, 0, -d_.punch_speed};
@@ -165,23 +156,21 @@ void DiePressingScene::begin_pressing(System& s) {
     press.until = MotionStage::Until::Force;
     press.value = d_.target_stress * area_;
   }
-  punch.motion.stages.push_back(press);
+  stages.push_back(press);
   if (d_.hold_time > 0) {
     MotionStage hold;
     hold.kind = MotionStage::Kind::Hold;
     hold.until = MotionStage::Until::Time;
     hold.value = d_.hold_time;
-    punch.motion.stages.push_back(hold);
+    stages.push_back(hold);
   }
   if (d_.withdraw) {
     MotionStage back;
     back.kind = MotionStage::Kind::MoveBack;
     back.speed = d_.withdraw_speed;
-    punch.motion.stages.push_back(back);
+    stages.push_back(back);
   }
-  punch.motion.current = 0;
-  punch.motion.stage_time = 0;
-  punch.motion.stage_start = punch.point;
+  restart_motion(punch, std::move(stages));
   const double travel = d_.target_strain > 0 ? d_.target_strain * h0_ : 0.3 * h0_;
   t_press_ = travel / d_.punch_speed;
   est_total_ = s.time + t_press_ + d_.hold_time + (d_.withdraw ? travel / d_.withdraw_speed : 0);

@@ -9,11 +9,6 @@
 namespace gp {
 
 namespace {
-int wall_index(const System& s, const std::string& name) {
-  for (std::size_t i = 0; i < s.walls.size(); ++i)
-    if (s.walls[i].name == name) return int(i);
-  throw SceneError("crush: no wall named \"" + name + "\"\n");
-}
 long count(const std::vector<unsigned char>& v) { return long(std::count(v.begin(), v.end(), 1)); }
 }  // namespace
 
@@ -23,8 +18,8 @@ std::vector<std::string> GranuleCrushScene::columns() const {
 }
 
 void GranuleCrushScene::start(System& s) {
-  top_ = wall_index(s, c_.top);
-  bottom_ = wall_index(s, c_.bottom);
+  top_ = find_wall(s, c_.top, "crush");
+  bottom_ = find_wall(s, c_.bottom, "crush");
   Wall& top = s.walls[top_];
   if (!top.motion.stages.empty()) throw SceneError("crush: the top plate's motion is set by the scene: remove its \"motion\"\n");
   // The top plate moves along its own normal (towards the particles).

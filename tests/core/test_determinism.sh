@@ -7,19 +7,7 @@
 #  3. 1 thread against 2: prints the largest relative difference of the stress series (what varies
 #     with the thread count: the order of floating-point additions only).
 #   tests/core/test_determinism.sh path/to/granupress      (PYTHON overrides /usr/bin/python3)
-set -u
-bin=${1:?usage: test_determinism.sh path/to/granupress}
-here=$(cd "$(dirname "$0")" && pwd)
-scene=$here/../data/small_press.json
-py=${PYTHON:-/usr/bin/python3}
-if [ ! -x "$py" ] || ! "$py" -c 'import h5py, numpy' 2>/dev/null; then
-  echo "SKIP: $py lacks h5py or numpy"
-  exit 0
-fi
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-fails=0
-fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
+source "$(dirname "$0")/cli_test_prologue.sh"
 
 for r in a b; do
   "$bin" run "$scene" --out "$tmp/$r" --threads 2 --quiet > "$tmp/$r.log" 2>&1 || { cat "$tmp/$r.log"; fail "run $r failed"; exit 1; }

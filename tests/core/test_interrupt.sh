@@ -6,19 +6,7 @@
 #  2. kill -9 at random moments (flushing every 0.02 s, a snapshot every few steps): results.h5 opens,
 #     every series has the same length, every snapshot link resolves, series.csv parses.
 #   tests/core/test_interrupt.sh path/to/granupress      (PYTHON overrides /usr/bin/python3)
-set -u
-bin=${1:?usage: test_interrupt.sh path/to/granupress}
-here=$(cd "$(dirname "$0")" && pwd)
-scene=$here/../data/small_press.json
-py=${PYTHON:-/usr/bin/python3}
-if [ ! -x "$py" ] || ! "$py" -c 'import h5py, numpy' 2>/dev/null; then
-  echo "SKIP: $py lacks h5py or numpy"
-  exit 0
-fi
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-fails=0
-fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
+source "$(dirname "$0")/cli_test_prologue.sh"
 
 "$bin" run "$scene" --out "$tmp/whole" --threads 1 --quiet > "$tmp/whole.log" 2>&1 || { cat "$tmp/whole.log"; fail "the uninterrupted run failed"; exit 1; }
 
