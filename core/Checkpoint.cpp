@@ -147,11 +147,8 @@ double parse_duration_seconds(const std::string& text) {
 }
 
 void write_checkpoint(const std::string& path, const System& s, const Checkpoint& c) {
-  const std::string tmp = path + ".tmp";
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-  hid_t f = H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
-  if (f < 0) throw std::runtime_error("cannot create the checkpoint " + tmp);
-  try {
+  h5::write_file_atomically(path, [&](hid_t f) {
     h5::write_attr(f, "format", "granupress checkpoint 1");
     h5::write_attr(f, "scene_json", c.scene_text);
     h5::write_attr(f, "scene_file", c.scene_file);
@@ -209,13 +206,7 @@ void write_checkpoint(const std::string& path, const System& s, const Checkpoint
     h5::write_dataset(g, "snapshots", snaps.data(), c.results.snaps.size(), 4);
     h5::write_attr(g, "snapshot_labels", join_lines(labels));
     H5Gclose(g);
-  } catch (...) {
-    H5Fclose(f);
-    std::filesystem::remove(tmp);
-    throw;
-  }
-  if (H5Fclose(f) < 0) throw std::runtime_error("cannot write the checkpoint " + tmp);
-  std::filesystem::rename(tmp, path);
+  });
 }
 
 Checkpoint read_checkpoint(const std::string& path) {

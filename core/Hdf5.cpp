@@ -1,12 +1,28 @@
 #include "core/Hdf5.hpp"
 
 #include <algorithm>
+#include <filesystem>
 #include <stdexcept>
 
 namespace gp::h5 {
 
 void check(herr_t e, const char* what) {
   if (e < 0) throw std::runtime_error(std::string("HDF5 error: ") + what);
+}
+
+void write_file_atomically(const std::string& path, const std::function<void(hid_t)>& fill) {
+  const std::string tmp = path + ".tmp";
+  hid_t f = H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  if (f < 0) throw std::runtime_error("cannot create " + tmp);
+  try {
+    fill(f);
+  } catch (...) {
+    H5Fclose(f);
+    std::filesystem::remove(tmp);
+    throw;
+  }
+  if (H5Fclose(f) < 0) throw std::runtime_error("cannot write " + tmp);
+  std::filesystem::rename(tmp, path);
 }
 
 void write_attr(hid_t obj, const std::string& name, const std::string& value) {

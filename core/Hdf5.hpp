@@ -3,12 +3,16 @@
 #pragma once
 #include <hdf5.h>
 
+#include <functional>
 #include <string>
 #include <vector>
 
 namespace gp::h5 {
 
 void check(herr_t e, const char* what);
+// Writes a new file at path + ".tmp" with fill(file), closes it and renames it over path (atomic on
+// POSIX: a reader or a crash sees the old file or the new one, never part of one).
+void write_file_atomically(const std::string& path, const std::function<void(hid_t)>& fill);
 void write_attr(hid_t obj, const std::string& name, const std::string& value);  // replaces an existing one
 void write_attr(hid_t obj, const std::string& name, double value);
 std::string read_attr(hid_t obj, const std::string& name);  // "" when absent

@@ -25,23 +25,6 @@ std::string now_iso() {
   return buf;
 }
 
-// Writes a new HDF5 file at path + ".tmp" with `fill`, closes it, and renames it over `path`.
-template <class Fill>
-void write_h5_atomically(const std::string& path, Fill fill) {
-  const std::string tmp = path + ".tmp";
-  hid_t f = H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
-  if (f < 0) throw std::runtime_error("cannot create " + tmp);
-  try {
-    fill(f);
-  } catch (...) {
-    H5Fclose(f);
-    std::filesystem::remove(tmp);
-    throw;
-  }
-  if (H5Fclose(f) < 0) throw std::runtime_error("cannot write " + tmp);
-  std::filesystem::rename(tmp, path);
-}
-
 }  // namespace
 
 Results::Results(const std::string& dir, const std::vector<std::string>& columns, const Provenance& prov,
@@ -62,7 +45,7 @@ void Results::add_row(const std::vector<double>& row) { state_.rows.push_back(ro
 
 void Results::flush() {
   const auto& rows = state_.rows;
-  write_h5_atomically(h5_path(), [&](hid_t f) {
+  h5::write_file_atomically(h5_path(), [&](hid_t f) {
     h5::write_attr(f, "scene_json", prov_.scene_text);
     h5::write_attr(f, "scene_file", prov_.scene_file);
     h5::write_attr(f, "settings_used_json", prov_.settings_json);
@@ -110,7 +93,7 @@ void Results::snapshot(double time, const Particles& p, const std::string& label
   info.time = time;
   info.n = p.size();
   info.label = label;
-  write_h5_atomically(dir_ + "/snapshots/" + std::to_string(info.index) + ".h5", [&](hid_t g) {
+  h5::write_file_atomically(dir_ + "/snapshots/" + std::to_string(info.index) + ".h5", [&](hid_t g) {
     const std::size_t n = p.size();
     // Written in the order particles were created (storage is sorted in space during a run).
     std::vector<std::size_t> slot(n);
