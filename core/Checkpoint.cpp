@@ -60,7 +60,7 @@ std::vector<double> wall_numbers(const Wall& w) {
   for (const MotionStage& st : m.stages) {
     v.insert(v.end(), {double(int(st.kind)), double(int(st.until)), double(st.axis)});
     put(st.velocity);
-    v.insert(v.end(), {st.speed, st.value});
+    v.insert(v.end(), {st.speed, st.value, st.force, st.integral_time, st.integral});
   }
   return v;
 }
@@ -89,6 +89,9 @@ void set_wall(Wall& w, const std::vector<double>& v, const std::vector<std::stri
     get3(st.velocity);
     st.speed = get();
     st.value = get();
+    st.force = get();
+    st.integral_time = get();
+    st.integral = get();
     st.label = q < labels.size() ? labels[q] : "";
   }
 }
@@ -149,7 +152,7 @@ double parse_duration_seconds(const std::string& text) {
 void write_checkpoint(const std::string& path, const System& s, const Checkpoint& c) {
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   h5::write_file_atomically(path, [&](hid_t f) {
-    h5::write_attr(f, "format", "granupress checkpoint 1");
+    h5::write_attr(f, "format", "granupress checkpoint 2");
     h5::write_attr(f, "scene_json", c.scene_text);
     h5::write_attr(f, "scene_file", c.scene_file);
     h5::write_attr(f, "granupress_version", kVersion);
@@ -216,7 +219,11 @@ Checkpoint read_checkpoint(const std::string& path) {
   if (f < 0) throw std::runtime_error(path + ": not a readable HDF5 file");
   Checkpoint c;
   try {
-    if (h5::read_attr(f, "format") != "granupress checkpoint 1")
+    const std::string format = h5::read_attr(f, "format");
+    if (format == "granupress checkpoint 1")
+      throw std::runtime_error(path + ": a checkpoint of an older granupress (format 1, before servo walls); resume it with that "
+                               "version, or start the run again");
+    if (format != "granupress checkpoint 2")
       throw std::runtime_error(path + ": not a granupress checkpoint (attribute \"format\")");
     c.scene_text = h5::read_attr(f, "scene_json");
     c.scene_file = h5::read_attr(f, "scene_file");
@@ -297,6 +304,11 @@ void restore_state(const std::string& path, System& s) {
       if (wname != s.walls[w].name) throw std::runtime_error(path + ": wall " + std::to_string(w) + " is \"" + wname + "\" in the checkpoint, \"" + s.walls[w].name + "\" in the scene");
       set_wall(s.walls[w], h5::read_dataset(f, name + "/state"), labels, path);
     }
+    for (Wall& w : s.walls)  // where a shear cell's other ring now is
+      if (w.partner >= 0) {
+        w.partner_point = s.walls[w.partner].point;
+        w.partner_radius = s.walls[w.partner].radius;
+      }
     s.bonds_changed = true;  // the bond kernel's per-particle index is rebuilt from the restored bonds
   } catch (...) {
     H5Fclose(f);

@@ -215,11 +215,87 @@ int fit_compaction_law(const FitLawOptions& o, std::ostream& out) {
   return 0;
 }
 
+// Yield locus tau = C + sigma tan(phi) through the direct shear runs of a sweep (seed 003: with two
+// runs, at sigma_b and sigma_r, this is the paper's phi = atan((tau_a - tau_b)/(sigma_r - sigma_b)),
+// C = tau_a - sigma_r tan(phi)).
+int fit_one_yield_locus(const FitLawOptions& o, const Points& p, const std::string& xc, const std::string& yc,
+                        const std::string& stem, std::ostream& out);
+
+int fit_yield_locus(const FitLawOptions& o, std::ostream& out) {
+  const std::string xc = o.x == "moisture" ? "normal_stress_Pa" : o.x;
+  const std::string yc = o.y == "green_density" ? "shear_stress_at_reading_Pa" : o.y;
+  Points p, g;
+  try {
+    p = read_points(o.input, xc, yc);
+    if (!o.group.empty()) g = read_points(o.input, o.group, yc);  // the same runs, with the group's value as x
+  } catch (const std::invalid_argument& e) {
+    throw SceneError(std::string(e.what()) + "\n");
+  }
+  if (o.group.empty()) return fit_one_yield_locus(o, p, xc, yc, "fit_yield_locus", out);
+  if (g.x.size() != p.x.size() || g.y != p.y)
+    throw SceneError(o.input + ": --group " + o.group + ": the column has no value for some runs with a reading\n");
+  std::vector<double> values = g.x;
+  std::sort(values.begin(), values.end());
+  values.erase(std::unique(values.begin(), values.end()), values.end());
+  for (double v : values) {
+    Points q = p;
+    q.x.clear();
+    q.y.clear();
+    for (std::size_t k = 0; k < p.x.size(); ++k)
+      if (g.x[k] == v) { q.x.push_back(p.x[k]); q.y.push_back(p.y[k]); }
+    out << o.group << " = " << fmt(v) << ":\n";
+    fit_one_yield_locus(o, q, xc, yc, "fit_yield_locus_" + safe_stem(fmt(v)), out);
+  }
+  return 0;
+}
+
+int fit_one_yield_locus(const FitLawOptions& o, const Points& p, const std::string& xc, const std::string& yc,
+                        const std::string& stem, std::ostream& out) {
+  if (p.x.size() < 2) throw SceneError(o.input + ": a yield locus needs at least 2 runs with a reading; found " + std::to_string(p.x.size()) + "\n");
+  const auto [lo, hi] = std::minmax_element(p.x.begin(), p.x.end());
+  if (!(*hi > *lo)) throw SceneError(o.input + ": column " + xc + ": every run has the same normal stress; a yield locus needs two or more\n");
+  LineFit l;
+  if (p.x.size() == 2) {  // the line through both (no error estimate)
+    l.n = 2;
+    l.c1 = (p.y[1] - p.y[0]) / (p.x[1] - p.x[0]);
+    l.c0 = p.y[0] - l.c1 * p.x[0];
+    l.r2 = 1;
+  } else {
+    try {
+      l = fit_line(p.x, p.y);
+    } catch (const std::invalid_argument& e) {
+      throw SceneError(o.input + ": " + e.what() + "\n");
+    }
+  }
+  constexpr double kDeg = 180 / 3.14159265358979323846;
+  const double phi = std::atan(l.c1) * kDeg, se_phi = l.se_c1 / (1 + l.c1 * l.c1) * kDeg;
+  out << "fit      yield locus tau = C + sigma tan(phi) on " << o.input << ", " << l.n << " runs (" << yc << " against " << xc << ")";
+  if (p.skipped) out << ", " << p.skipped << " skipped (failed or without a reading)";
+  out << "\n  internal friction angle phi = " << fmt(phi) << " deg";
+  if (l.n > 2) out << " ± " << fmt(se_phi, 3);
+  out << ", cohesion C = " << fmt(l.c0 / 1e3) << " kPa";
+  if (l.n > 2) out << " ± " << fmt(l.se_c0 / 1e3, 3) << ", R² = " << fmt(l.r2);
+  out << "\n";
+  if (l.n == 2) out << "  (two runs: the line through both, the paper's phi = atan((tau_a - tau_b)/(sigma_r - sigma_b)), C = tau_a - sigma_r tan phi)\n";
+  for (std::size_t k = 0; k < p.x.size(); ++k)
+    out << "  sigma " << fmt(p.x[k] / 1e3) << " kPa   tau " << fmt(p.y[k] / 1e3) << " kPa\n";
+  json j = {{"source", o.input}, {"granupress_version", kVersion}, {"git_commit", kGitCommit}, {"kind", "yield_locus_fit"},
+            {"x_name", xc}, {"y_name", yc}, {"friction_angle_deg", phi}, {"friction_angle_se_deg", l.n > 2 ? se_phi : 0.0},
+            {"cohesion_Pa", l.c0}, {"cohesion_se_Pa", l.n > 2 ? l.se_c0 : 0.0}, {"line", line_json(l)}, {"x", p.x}, {"y", p.y}};
+  const std::string dir = out_folder(o);
+  const std::string path = dir + "/" + stem + ".json";
+  write_text_file(path, j.dump(1) + "\n");
+  out << "  written " << path << "\n";
+  if (o.plot && run_plot_script(path, dir) != 0) out << "  note: the figure was not drawn (see the plot script's message)\n";
+  return 0;
+}
+
 }  // namespace
 
 int fit_law_command(const FitLawOptions& o, std::ostream& out) {
   if (o.law == "heckel" || o.law == "kawakita") return fit_compaction_law(o, out);
-  if (o.law != "exponential") throw SceneError("--law " + o.law + ": allowed exponential, heckel, kawakita\n");
+  if (o.law == "yield_locus") return fit_yield_locus(o, out);
+  if (o.law != "exponential") throw SceneError("--law " + o.law + ": allowed exponential, heckel, kawakita, yield_locus\n");
   if (!(o.level > 0 && o.level < 1)) throw SceneError("--level " + fmt(o.level) + ": allowed (0, 1), e.g. 0.9\n");
   if (!(o.scale > 0) || !std::isfinite(o.scale)) throw SceneError("--scale " + fmt(o.scale) + ": must be a positive number\n");
   Points p;

@@ -14,6 +14,7 @@ struct FitLawOptions {
   double scale = 1;                   // y is multiplied by this before fitting (1e-3: kg/m³ -> g/cm³; 100: fraction -> %)
   double p_min_Pa = -1, p_max_Pa = 0; // Heckel/Kawakita window; p_min < 0: 10 % of the peak stress; p_max <= 0: the peak
   std::string out_dir;                // fit_<y>.json and its PNG; "": the input's folder
+  std::string group;                  // yield_locus: one locus per value of this column (e.g. moisture)
   bool plot = true;
 };
 

@@ -71,6 +71,16 @@ void move_walls(System& s) {
       disp = st->velocity * s.dt;
       const double left = remaining_travel(w, *st), len = norm(disp);
       if (len > 0 && left < len) disp *= std::max(left, 0.0) / len;
+    } else if (st->kind == MotionStage::Kind::Servo) {
+      // Proportional-integral control on the normal force of the last force pass: full speed along
+      // the normal (into the particles) when nothing touches, back out above the target; the
+      // integral term carries a steady drift (a sample that dilates while sheared) without the
+      // lag a proportional servo needs for it.
+      MotionStage& sv = w.motion.stages[w.motion.current];
+      const double err = std::clamp((sv.force - w.normal_force) / sv.force, -1.0, 1.0);
+      if (sv.integral_time > 0) sv.integral = std::clamp(sv.integral + err * s.dt / sv.integral_time, -1.0, 1.0);
+      w.velocity = sv.velocity + w.normal * (sv.speed * std::clamp(err + sv.integral, -1.0, 1.0));
+      disp = w.velocity * s.dt;
     } else if (st->kind == MotionStage::Kind::MoveBack) {
       const Vec3 to = w.initial_point - w.point;
       const double dist = norm(to);
@@ -86,6 +96,11 @@ void move_walls(System& s) {
     travel = std::max(travel, w.motion.travelled_since_rebuild);
   }
   s.wall_travel = travel;
+  for (Wall& w : s.walls)
+    if (w.partner >= 0) {
+      w.partner_point = s.walls[w.partner].point;
+      w.partner_radius = s.walls[w.partner].radius;
+    }
 }
 
 void advance_wall_stages(System& s) {

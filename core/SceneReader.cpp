@@ -392,11 +392,66 @@ MotionStage read_stage(JsonObject& o) {
   return st;
 }
 
+// A Jenike shear cell (seed 003, Fig. 1; ASTM D6128) standing on the plane z = base_z, axis vertical:
+//   NAME/base        the cell's floor (plane, normal +z)
+//   NAME/lower_ring  cylinder from the base up to the shear plane z = base_z + lower_height
+//   NAME/lower_rim   the lower ring's top face (annulus at the shear plane, normal +z)
+//   NAME/upper_ring  cylinder from the shear plane up to the cell top plus the filling ring
+//   NAME/upper_rim   the upper ring's bottom face (annulus at the shear plane, normal -z)
+//   NAME/lid         disc, normal -z, parked at the top of the filling ring
+// The rings are open outside and the rims keep grains from crossing the shear plane outside the
+// ring they are in once the rings are offset; each ring's edge at the shear plane is a corner the
+// grains of the other ring meet (Wall::partner).
+void add_shear_cell(JsonObject& o, const Wall& proto, const std::vector<MotionStage>& stages, SceneSpec& s) {
+  if (!stages.empty()) o.diag().error(o.path() + "/motion", "a shear cell is moved by the direct_shear scene: remove \"motion\"");
+  const Vec3 c = o.vec3("base_center_m", Vec3{0, 0, 0});
+  const double d = o.number("diameter_m", 0, kInf, std::nullopt, true, "m");
+  const double h1 = o.number("lower_height_m", 0, kInf, std::nullopt, true, "m");
+  const double h2 = o.number("upper_height_m", 0, kInf, std::nullopt, true, "m");
+  const double hf = o.number("filling_height_m", 0, kInf, h2, false, "m");
+  const double rim = o.number("rim_width_m", 0, kInf, 0.15 * d, true, "m");
+  const double clearance = o.number("lid_clearance_m", 0, 0.5 * d, 0.0, false, "m");
+  o.finish();
+  const double r = 0.5 * d, z1 = c.z + h1;
+  auto part = [&](const char* name, Wall::Type type, Vec3 point, Vec3 normal) {
+    Wall w = proto;
+    w.name = proto.name + "/" + name;
+    w.type = type;
+    w.point = point;
+    w.normal = normal;
+    w.radius = r;
+    return w;
+  };
+  Wall base = part("base", Wall::Type::Plane, c, {0, 0, 1});
+  Wall lower = part("lower_ring", Wall::Type::Cylinder, c, {0, 0, 1});
+  lower.axial_min = -0.5 * rim;  // below the base: harmless, and no gap at the floor's corner
+  lower.axial_max = h1;
+  lower.open_outside = true;
+  Wall lower_rim = part("lower_rim", Wall::Type::Disc, {c.x, c.y, z1}, {0, 0, 1});
+  lower_rim.inner_radius = r;
+  lower_rim.radius = r + rim;
+  Wall upper = part("upper_ring", Wall::Type::Cylinder, c, {0, 0, 1});
+  upper.axial_min = h1;
+  upper.axial_max = h1 + h2 + hf;
+  upper.open_outside = true;
+  Wall upper_rim = part("upper_rim", Wall::Type::Disc, {c.x, c.y, z1}, {0, 0, -1});
+  upper_rim.inner_radius = r;
+  upper_rim.radius = r + rim;
+  Wall lid = part("lid", Wall::Type::Disc, {c.x, c.y, z1 + h2 + hf}, {0, 0, -1});
+  lid.radius = r - clearance;
+  const int first = int(s.walls.size());
+  lower.partner = first + 3;  // the upper ring
+  upper.partner = first + 1;  // the lower ring
+  lower.partner_point = upper.partner_point = c;
+  lower.partner_radius = upper.partner_radius = r;
+  for (const Wall& w : {base, lower, lower_rim, upper, upper_rim, lid}) s.walls.push_back(w);
+}
+
 void read_walls(JsonObject& root, SceneSpec& s) {
   for (JsonObject& o : root.objects("walls", false)) {
     Wall w;
     w.name = o.string("name");
-    const std::string type = o.string("type", {"plane", "disc", "cylinder", "box"});
+    const std::string type = o.string("type", {"plane", "disc", "cylinder", "box", "shear_cell"});
     w.material = material_index(s.materials, o.string("material"), o, "material");
     std::vector<MotionStage> stages;
     for (JsonObject& m : o.objects("motion", false)) stages.push_back(read_stage(m));
@@ -416,6 +471,10 @@ void read_walls(JsonObject& root, SceneSpec& s) {
         p.motion.stages = stages;
         s.walls.push_back(p);
       }
+      continue;
+    }
+    if (type == "shear_cell") {
+      add_shear_cell(o, w, stages, s);
       continue;
     }
     w.point = o.vec3("point_m");
@@ -536,6 +595,41 @@ ConfinedCompressionSpec read_confined(JsonObject& o, const SceneSpec& s) {
   return c;
 }
 
+DirectShearSpec read_direct_shear(JsonObject& o, const SceneSpec& s) {
+  DirectShearSpec c;
+  c.cell = o.string("cell_wall");
+  bool found = false;
+  for (const auto& w : s.walls) found = found || w.name == c.cell + "/lid";
+  if (!found && !c.cell.empty()) o.diag().error(o.path() + "/cell_wall", "\"" + c.cell + "\" is not a wall of type \"shear_cell\"");
+  if (auto st = o.object("settle")) {
+    c.settle_max_time = st->number("max_time_s", 0, kInf, c.settle_max_time, false, "s");
+    c.settle_min_time = st->number("min_time_s", 0, c.settle_max_time, std::min(c.settle_min_time, c.settle_max_time), false, "s");
+    c.settle_speed = st->number("speed_m_s", 0, kInf, c.settle_speed, true, "m/s");
+    c.settle_gravity_factor = st->number("gravity_factor", 0, 1e7, 1.0, true);
+    st->finish();
+  }
+  c.normal_stress = o.number("normal_stress_Pa", 0, kInf, std::nullopt, true, "Pa");
+  c.consolidation_stress = o.number("consolidation_stress_Pa", 0, kInf, c.normal_stress, true, "Pa");
+  if (auto sv = o.object("servo")) {
+    c.servo_speed = sv->number("max_speed_m_s", 0, 1e3, c.servo_speed, true, "m/s");
+    c.servo_integral_time = sv->has("integral_time_s") ? sv->number("integral_time_s", 0, kInf, 0.0, false, "s") : -1.0;
+    c.servo_tolerance = sv->number("tolerance", 0, 0.5, c.servo_tolerance, true);
+    c.hold_time = sv->number("hold_s", 0, kInf, c.hold_time, false, "s");
+    c.max_hold_time = sv->number("max_wait_s", c.hold_time, kInf, std::max(c.max_hold_time, c.hold_time), true, "s");
+    sv->finish();
+  }
+  c.shear_speed = o.number("shear_speed_m_s", 0, 1e3, std::nullopt, true, "m/s");
+  c.preshear_displacement = o.number("preshear_displacement_m", 0, kInf, 0.0, false, "m");
+  c.reading_fraction = o.number("reading_displacement_fraction", 0, 1, c.reading_fraction, true);
+  c.max_displacement_fraction = o.number("max_displacement_fraction", c.reading_fraction, 1, std::max(c.max_displacement_fraction, 1.2 * c.reading_fraction), true);
+  c.reading_window_fraction = o.number("reading_window_fraction", 0, c.reading_fraction, std::min(c.reading_window_fraction, 0.5 * c.reading_fraction), true);
+  if (c.reading_fraction + c.reading_window_fraction > c.max_displacement_fraction)
+    o.diag().error(o.path() + "/max_displacement_fraction", "found " + num(c.max_displacement_fraction) +
+                       "; allowed: at least the reading displacement plus its window (" + num(c.reading_fraction + c.reading_window_fraction) + ")");
+  o.finish();
+  return c;
+}
+
 DiePressingSpec read_die_pressing(JsonObject& o, const SceneSpec& s) {
   DiePressingSpec d;
   const std::vector<std::string> names = wall_names(s);
@@ -588,7 +682,7 @@ SceneSpec read_scene_text(const std::string& text, const std::string& name) {
   s.text = text;
   JsonObject root(&j, "", &d);
   d.throw_if_any();
-  s.type = root.string("scene", {"die_pressing", "crush", "confined_compression", "generic"});
+  s.type = root.string("scene", {"die_pressing", "crush", "confined_compression", "direct_shear", "generic"});
   s.description = root.string("description", {}, "");
   read_moisture(root, s);
   read_materials(root, s);
@@ -662,6 +756,9 @@ SceneSpec read_scene_text(const std::string& text, const std::string& name) {
   }
   if (s.type == "confined_compression") {
     if (auto c = root.object("confined_compression", true)) s.confined = read_confined(*c, s);
+  }
+  if (s.type == "direct_shear") {
+    if (auto c = root.object("direct_shear", true)) s.direct_shear = read_direct_shear(*c, s);
   }
   if (s.type == "die_pressing") {
     if (auto dp = root.object("die_pressing", true)) s.die_pressing = read_die_pressing(*dp, s);

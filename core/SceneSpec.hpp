@@ -48,6 +48,29 @@ struct ConfinedCompressionSpec {
   double window_fraction = 0.1;    // local fits over +- this x the reference pressure
 };
 
+// Jenike direct shear (seed 003 wheat, seed 000 biomass) in a "shear_cell" wall: the grains settle,
+// the lid is lowered onto them and holds the consolidation stress by servo control, the upper ring
+// and the lid are optionally pre-sheared at that stress, the lid then holds the shear test's normal
+// stress, and the upper ring and lid move sideways at constant speed. One normal stress per run; a
+// sweep over normal_stress_Pa gives the yield locus (granupress fit-law --law yield_locus).
+struct DirectShearSpec {
+  std::string cell;                  // name of a "shear_cell" wall
+  double settle_max_time = 0.5, settle_min_time = 0.02, settle_speed = 0.005;  // [s], [s], [m/s]
+  double settle_gravity_factor = 1;  // gravity x this while settling; back to the scene's for the test
+  double normal_stress = 0;          // during the shear test [Pa]
+  double consolidation_stress = 0;   // while consolidating and pre-shearing [Pa] (default: normal_stress)
+  double servo_speed = 0.01;         // the lid's largest servo speed [m/s]
+  double servo_integral_time = -1;   // the servo's integral time [s] (< 0: 5 % of the shear test's duration)
+  double servo_tolerance = 0.02;     // the lid stress is held when within this fraction of the target
+  double hold_time = 0.01;           // ... for this long [s] (consolidation, and the change of stress)
+  double max_hold_time = 0.5;        // longest wait for the servo to hold [s]
+  double shear_speed = 0.01;         // [m/s]
+  double preshear_displacement = 0;  // pre-shear travel [m] (0: no pre-shear)
+  double reading_fraction = 0.05;    // read the shear force at displacement = this x the cell diameter
+  double max_displacement_fraction = 0.06;  // shear until this x the cell diameter
+  double reading_window_fraction = 0.005;   // the reading averages over +- this x the diameter
+};
+
 // One granule: generated (packing + bonds) or loaded from a template, placed at `center`.
 struct GranuleSource {
   std::optional<GranuleSpec> generate;
@@ -152,6 +175,7 @@ struct SceneSpec {
   std::optional<DiePressingSpec> die_pressing;
   std::optional<CrushSpec> crush;
   std::optional<ConfinedCompressionSpec> confined;
+  std::optional<DirectShearSpec> direct_shear;
 };
 
 // Reads and validates a scene file. Throws SceneError listing every problem.

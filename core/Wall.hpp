@@ -1,5 +1,6 @@
-// Wall: rigid geometric primitives particles collide with (plane, finite disc, inner surface of a
-// cylinder; an axis-aligned box is read as six planes). Walls have infinite mass and move with a
+// Wall: rigid geometric primitives particles collide with (plane, finite disc or annulus, inner
+// surface of a cylinder; an axis-aligned box is read as six planes, a shear cell as its rings, rims,
+// base and lid). Walls have infinite mass and move with a
 // prescribed velocity (core/WallMotion.hpp). No material physics here.
 #pragma once
 #include <limits>
@@ -19,6 +20,19 @@ struct Wall {
   Vec3 point;        // a point of the plane / disc centre / a point on the cylinder axis [m]
   Vec3 normal;       // plane and disc: unit normal pointing to the particle side; cylinder: unit axis
   double radius = 0;  // disc radius or cylinder radius [m]
+  // Disc: inner radius of an annulus (0: a full disc). An annulus is a thin plate (a ring's rim): a
+  // particle whose centre has passed its plane is on the other side and no longer touches it.
+  double inner_radius = 0;
+  // Cylinder: a ring of a shear cell. A particle whose centre lies outside the radius is beyond the
+  // ring (it came there over a rim of the other ring) and does not touch its inner surface.
+  bool open_outside = false;
+  // Cylinder: the other ring of a shear cell (index into the walls, -1: none) and where its axis
+  // point and radius are (kept up to date by move_walls). A grain whose centre is beyond this ring's
+  // end touches the ring's edge circle where that edge lies inside the other ring: the corner the
+  // grains of the other ring meet once the rings are offset.
+  int partner = -1;
+  Vec3 partner_point;
+  double partner_radius = 0;
   double axial_min = -std::numeric_limits<double>::infinity();  // cylinder extent along the axis from point [m]
   double axial_max = std::numeric_limits<double>::infinity();
   int material = 0;
@@ -46,19 +60,34 @@ struct Wall {
         const Vec3 rel = x - point;
         dist = dot(rel, normal);
         const Vec3 inplane = rel - normal * dist;
-        if (norm2(inplane) > radius * radius) return false;
+        const double rho2 = norm2(inplane);
+        if (rho2 > radius * radius) return false;
         n = -normal;
+        if (inner_radius > 0) return rho2 >= inner_radius * inner_radius && dist > 0;
         return dist > -radius;  // particles far behind the disc do not see it
       }
       case Type::Cylinder: {
         const Vec3 rel = x - point;
         const double ax = dot(rel, normal);
-        if (ax < axial_min || ax > axial_max) return false;
+        const bool within = ax >= axial_min && ax <= axial_max;
+        if (!within && partner < 0) return false;
         const Vec3 radial = rel - normal * ax;
         const double rho = norm(radial);
-        if (rho == 0) return false;
-        dist = radius - rho;
-        n = radial / rho;
+        if (rho == 0 || (open_outside && rho > radius)) return false;
+        if (within) {
+          dist = radius - rho;
+          n = radial / rho;
+          return true;
+        }
+        // Beyond the end: the nearest point of the edge circle, if it lies inside the other ring.
+        const Vec3 edge = point + normal * (ax > axial_max ? axial_max : axial_min) + radial * (radius / rho);
+        const Vec3 pe = edge - partner_point;
+        const Vec3 pe_radial = pe - normal * dot(pe, normal);
+        if (norm2(pe_radial) >= partner_radius * partner_radius * (1 - 1e-9)) return false;
+        const Vec3 to_edge = edge - x;
+        dist = norm(to_edge);
+        if (dist == 0) return false;
+        n = to_edge / dist;
         return true;
       }
     }

@@ -1,5 +1,6 @@
 // WallMotion: a wall's prescribed motion as a list of stages, each "move at v until <condition>",
-// "hold for t", or "move back to the start at speed s". Conditions: time in stage, normal force on
+// "hold for t", "move back to the start at speed s", or "servo": move along the wall normal so as to
+// hold a normal force (a shear cell's lid), on top of a constant velocity. Conditions: time in stage, normal force on
 // the wall, travel in the stage, or a coordinate reached.
 #pragma once
 #include <cmath>
@@ -12,11 +13,14 @@
 namespace gp {
 
 struct MotionStage {
-  enum class Kind { Move, Hold, MoveBack };
+  enum class Kind { Move, Hold, MoveBack, Servo };
   enum class Until { Forever, Time, Force, Travel, Coordinate };
   Kind kind = Kind::Hold;
   Vec3 velocity;          // Move: [m/s]
-  double speed = 0;       // MoveBack: [m/s]
+  double speed = 0;       // MoveBack: [m/s]; Servo: the largest servo speed [m/s]
+  double force = 0;       // Servo: the normal force to hold [N]
+  double integral_time = 0;  // Servo: integral action's time [s] (0: proportional only)
+  double integral = 0;       // Servo: the integral of the relative force error / integral_time (state)
   Until until = Until::Forever;
   double value = 0;       // seconds, newtons, metres
   int axis = 2;           // Coordinate: 0 x, 1 y, 2 z

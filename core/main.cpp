@@ -102,13 +102,17 @@ int main(int argc, char** argv) {
                                "moisture_percent")->capture_default_str();
   fit->add_option("--y", fo.y, "y column; 'green_density' means green_density_wet_at_25MPa_kg_m3, 'porosity' porosity_at_25MPa")
       ->capture_default_str();
-  fit->add_option("--law", fo.law, "exponential, heckel or kawakita")->check(CLI::IsMember({"exponential", "heckel", "kawakita"}))
+  fit->add_option("--law", fo.law, "exponential, heckel, kawakita, or yield_locus (a direct shear sweep: tau = C + sigma tan phi; "
+                                   "x and y default to normal_stress_Pa and shear_stress_at_reading_Pa)")
+      ->check(CLI::IsMember({"exponential", "heckel", "kawakita", "yield_locus"}))
       ->capture_default_str();
   fit->add_option("--level", fo.level, "Level of the prediction bounds")->check(CLI::Range(0.5, 0.9999))->capture_default_str();
   fit->add_option("--scale", fo.scale, "Multiply y by this first (0.001: kg/m³ to g/cm³; 100: fraction to %)")->capture_default_str();
   fit->add_option("--p-min", fo.p_min_Pa, "Heckel/Kawakita: lowest pressure fitted [Pa] (default 10 % of the peak)");
   fit->add_option("--p-max", fo.p_max_Pa, "Heckel/Kawakita: highest pressure fitted [Pa] (default the peak)");
   fit->add_option("--out", fo.out_dir, "Folder for fit_<y>.json and the PNG (default: the input's folder)");
+  fit->add_option("--group", fo.group, "yield_locus: one locus per value of this column (e.g. moisture), "
+                                       "written as fit_yield_locus_<value>.json");
   bool no_plot = false;
   fit->add_flag("--no-plot", no_plot, "Do not draw the PNG");
 

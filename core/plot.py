@@ -20,7 +20,7 @@ The kind of FILE is decided by its content:
                  <stem>_table.png               every other numeric table column against the parameter
                  Runs with a nonzero exit_code are left out (a note says which).
 
-  fit JSON      from `granupress fit-law` ("kind": exponential_fit, heckel_fit, kawakita_fit) or
+  fit JSON      from `granupress fit-law` ("kind": exponential_fit, heckel_fit, kawakita_fit, yield_locus_fit) or
                 `granupress calibrate` ("kind": calibration):
                 <stem>.png                     points, fitted law, prediction bounds (and the paper's law when
                                                given), like the paper's Fig. 7; Heckel/Kawakita lines; for a
@@ -751,6 +751,16 @@ def plot_fit(path, j, out, stem):
         else:
             ax.set_ylabel("P/C [MPa]")
             ax.set_title(f"Kawakita: a = {j['a']:.4g}, 1/b = {1 / j['b_per_Pa'] / 1e6:.4g} MPa")
+    elif kind == "yield_locus_fit":
+        ln = j["line"]
+        xl = np.linspace(0, 1.1 * x.max(), 50)
+        ax.plot(x / 1e3, y / 1e3, "o", color="C3", ms=6, label="runs", zorder=5)
+        ax.plot(xl / 1e3, (ln["c0"] + ln["c1"] * xl) / 1e3, "-", color="C0", lw=1.8,
+                label=f"yield locus: phi = {j['friction_angle_deg']:.3g} deg, C = {j['cohesion_Pa'] / 1e3:.3g} kPa")
+        ax.set_xlim(left=0)
+        ax.set_xlabel("normal stress [kPa]")
+        ax.set_ylabel(f"shear stress [kPa] ({j['y_name']})")
+        ax.set_title("yield locus tau = C + sigma tan(phi), least squares")
     elif kind == "calibration":
         plt.close(fig)
         fig, (ax, ax2) = plt.subplots(1, 2, figsize=(11, 4.2))

@@ -4,6 +4,15 @@ add_library(gp_catch_main STATIC catch_main.cpp)
 target_link_libraries(gp_catch_main PUBLIC Catch2::Catch2)
 
 include(Catch)
+# ctest test names are CMake list items: a ';' in a Catch test name splits it, and the cut name
+# matches no test case, which Catch reports as a pass. Refuse such names at configure time.
+file(GLOB_RECURSE GP_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+foreach(src ${GP_TEST_SOURCES})
+  file(STRINGS ${src} bad REGEX "TEST_CASE\\(\"[^\"]*\;")
+  if(bad)
+    message(FATAL_ERROR "${src}: a TEST_CASE name contains ';' (ctest would split it and run nothing): ${bad}")
+  endif()
+endforeach()
 function(gp_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE granupress_lib gp_catch_main)
@@ -19,6 +28,7 @@ gp_test(test_core core/test_neighbor_list.cpp core/test_bed_physics.cpp core/tes
 gp_test(test_scenes scenes/test_scene_validation.cpp scenes/test_fuzz_regressions.cpp)
 gp_test(test_porcelain scenes/test_porcelain_pressing.cpp)
 gp_test(test_confined scenes/test_confined_compression.cpp)
+gp_test(test_shear scenes/test_direct_shear.cpp)
 gp_test(test_sweep core/test_sweep.cpp)
 gp_test(test_checkpoint core/test_checkpoint.cpp)
 gp_test(test_fit core/test_fit_law.cpp core/test_calibration.cpp)

@@ -151,7 +151,7 @@ TEST_CASE("Checkpoints that are missing, damaged or of another scene are refused
   }
 }
 
-TEST_CASE("Checkpoint intervals: seconds, minutes, hours; anything else is refused", "[checkpoint]") {
+TEST_CASE("Checkpoint intervals: seconds, minutes, hours, anything else is refused", "[checkpoint]") {
   CHECK(parse_duration_seconds("30s") == 30);
   CHECK(parse_duration_seconds("10m") == 600);
   CHECK(parse_duration_seconds("2h") == 7200);

@@ -10,6 +10,7 @@
 #include <fstream>
 #include <random>
 #include <string>
+#include <tuple>
 
 #include "core/FitLaw.hpp"
 
@@ -81,7 +82,7 @@ TEST_CASE("Exponential fit: noisy points from Table 3 come back within their sta
   }
 }
 
-TEST_CASE("Exponential fit: R² is on y, as the paper defines it; the log-linear check agrees closely on tight data",
+TEST_CASE("Exponential fit: R² is on y, as the paper defines it, the log-linear check agrees closely on tight data",
           "[fit]") {
   const std::vector<double> y{1.74, 1.77, 1.86, 1.98, 2.10, 2.22, 2.37};  // near Table 3's density law
   const ExpFit f = fit_exponential(kMoisture, y);
@@ -133,7 +134,7 @@ TEST_CASE("Heckel and Kawakita fits recover the constants of curves made by thei
   CHECK_THROWS_WITH(fit_heckel(P, D, 70e6, 80e6), Contains("fewer than 3 points"));
 }
 
-TEST_CASE("Points from a CSV: columns by name or alias; a bad cell is named by line and column", "[fit]") {
+TEST_CASE("Points from a CSV: columns by name or alias, a bad cell is named by line and column", "[fit]") {
   const std::string dir = "/tmp/gp_test_fit";
   std::filesystem::create_directories(dir);
   {
@@ -154,7 +155,7 @@ TEST_CASE("Points from a CSV: columns by name or alias; a bad cell is named by l
   CHECK_THROWS_WITH(read_points(dir + "/missing.csv", "w", "rho"), Contains("cannot open"));
 }
 
-TEST_CASE("granupress fit-law on a CSV: exit 0 and a fit JSON; bad input: exit 2 naming the problem", "[fit][cli]") {
+TEST_CASE("granupress fit-law on a CSV: exit 0 and a fit JSON, bad input: exit 2 naming the problem", "[fit][cli]") {
   const char* bin = std::getenv("GRANUPRESS_BIN");
   REQUIRE(bin != nullptr);
   const std::string dir = "/tmp/gp_test_fit_cli";
@@ -174,4 +175,76 @@ TEST_CASE("granupress fit-law on a CSV: exit 0 and a fit JSON; bad input: exit 2
   const std::string bad = std::string(bin) + " fit-law " + dir + "/points.csv --x w --y nothing --no-plot > " + dir +
                           "/bad.txt 2>&1";
   CHECK(WEXITSTATUS(std::system(bad.c_str())) == 2);
+}
+
+TEST_CASE("granupress fit-law --law yield_locus: phi and C of a Mohr-Coulomb line, from two points (seed 003) or more",
+          "[fit][cli][shear]") {
+  const char* bin = std::getenv("GRANUPRESS_BIN");
+  REQUIRE(bin != nullptr);
+  const std::string dir = "/tmp/gp_test_fit_locus";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  // tau = C + sigma tan(phi) with phi = 27 deg, C = 2.1 kPa (Table 4 of seed 003 at 15 % moisture).
+  const double phi = 27.0 * 3.14159265358979323846 / 180, c = 2100;
+  auto tau = [&](double s) { return c + s * std::tan(phi); };
+  {
+    std::ofstream f(dir + "/two.csv");
+    f.precision(17);
+    f << "normal_stress_Pa,shear_stress_at_reading_Pa\n" << 5e4 << "," << tau(5e4) << "\n" << 1e5 << "," << tau(1e5) << "\n";
+    std::ofstream g(dir + "/four.csv");
+    g.precision(17);
+    // Four points with +-300 Pa of scatter that sums to zero and is orthogonal to sigma: the fit is exact.
+    const double s[4] = {2e4, 4e4, 6e4, 8e4}, e[4] = {300, -300, -300, 300};
+    g << "normal_stress_Pa,shear_stress_at_reading_Pa\n";
+    for (int k = 0; k < 4; ++k) g << s[k] << "," << tau(s[k]) + e[k] << "\n";
+  }
+  for (const char* name : {"two", "four"}) {
+    const std::string out = dir + "/" + name;
+    const std::string cmd = std::string(bin) + " fit-law " + dir + "/" + name + ".csv --law yield_locus --no-plot --out " + out +
+                            " > " + out + ".txt 2>&1";
+    std::filesystem::create_directories(out);
+    REQUIRE(WEXITSTATUS(std::system(cmd.c_str())) == 0);
+    std::ifstream j(out + "/fit_yield_locus.json");
+    const std::string text((std::istreambuf_iterator<char>(j)), std::istreambuf_iterator<char>());
+    auto value = [&](const std::string& key) {
+      const auto at = text.find("\"" + key + "\"");
+      REQUIRE(at != std::string::npos);
+      return std::stod(text.substr(text.find(':', at) + 1));
+    };
+    INFO(name << ": " << text);
+    CHECK(value("friction_angle_deg") == Approx(27.0).epsilon(1e-9));
+    CHECK(value("cohesion_Pa") == Approx(2100).epsilon(1e-9));
+  }
+  // --group: one locus per moisture (Table 4 of seed 003 at 10 and 20 %: 25.7 deg, 0.9 kPa; 35.5 deg, 2.3 kPa).
+  {
+    std::ofstream f(dir + "/grouped.csv");
+    f.precision(17);
+    f << "w,normal_stress_Pa,shear_stress_at_reading_Pa\n";
+    for (double w : {10.0, 20.0})
+      for (double sg : {5e4, 1e5}) {
+        const double ph = (w == 10 ? 25.7 : 35.5) * 3.14159265358979323846 / 180, cc = w == 10 ? 900 : 2300;
+        f << w << "," << sg << "," << cc + sg * std::tan(ph) << "\n";
+      }
+  }
+  const std::string grouped = std::string(bin) + " fit-law " + dir + "/grouped.csv --law yield_locus --group w --no-plot > " + dir +
+                              "/grouped.txt 2>&1";
+  REQUIRE(WEXITSTATUS(std::system(grouped.c_str())) == 0);
+  for (const auto& [w, ph, cc] : {std::tuple{"10", 25.7, 900.0}, std::tuple{"20", 35.5, 2300.0}}) {
+    std::ifstream j(dir + "/fit_yield_locus_" + w + ".json");
+    REQUIRE(j.good());
+    const std::string text((std::istreambuf_iterator<char>(j)), std::istreambuf_iterator<char>());
+    auto value = [&](const std::string& key) { return std::stod(text.substr(text.find(':', text.find("\"" + key + "\"")) + 1)); };
+    CHECK(value("friction_angle_deg") == Approx(ph).epsilon(1e-9));
+    CHECK(value("cohesion_Pa") == Approx(cc).epsilon(1e-9));
+  }
+  // One normal stress only: refused, naming the column.
+  {
+    std::ofstream f(dir + "/same.csv");
+    f << "normal_stress_Pa,shear_stress_at_reading_Pa\n5e4,3e4\n5e4,3.1e4\n";
+  }
+  const std::string bad = std::string(bin) + " fit-law " + dir + "/same.csv --law yield_locus --no-plot > " + dir + "/bad.txt 2>&1";
+  CHECK(WEXITSTATUS(std::system(bad.c_str())) == 2);
+  std::ifstream b(dir + "/bad.txt");
+  const std::string msg((std::istreambuf_iterator<char>(b)), std::istreambuf_iterator<char>());
+  CHECK_THAT(msg, Contains("normal_stress_Pa"));
 }

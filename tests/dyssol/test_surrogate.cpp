@@ -102,7 +102,7 @@ TEST_CASE("Surrogate: a pressure between the series' rows is interpolated linear
   fs::remove_all(dir);
 }
 
-TEST_CASE("Surrogate: the default pressures stop at what every run reached; a pressure beyond is refused",
+TEST_CASE("Surrogate: the default pressures stop at what every run reached, a pressure beyond is refused",
           "[surrogate]") {
   const fs::path dir = fresh_dir("peak");
   const fs::path sweep = dir / "sweep.h5";

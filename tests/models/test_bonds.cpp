@@ -255,7 +255,7 @@ TEST_CASE("A free bonded cluster conserves momentum, angular momentum and energy
   CHECK(s.bonds_broken == 0);
 }
 
-TEST_CASE("Bonded pairs exchange no contact force; a broken bond becomes a contact at once", "[bond][contact]") {
+TEST_CASE("Bonded pairs exchange no contact force, a broken bond becomes a contact at once", "[bond][contact]") {
   // Two spheres overlapping by 10 % of a radius, held by a bond at that length (no bond force).
   BondMaterial m = bond_material();
   m.fracture_strain_tension = 1e-3;

@@ -75,7 +75,7 @@ std::string problems(const json& j) {
 
 }  // namespace
 
-TEST_CASE("A scene's moisture picks the Table 4 group; out-of-range moisture is refused unless clamped", "[moisture][scene]") {
+TEST_CASE("A scene's moisture picks the Table 4 group, out-of-range moisture is refused unless clamped", "[moisture][scene]") {
   json j = porcelain();
   for (auto [w, yield, mu] : {std::tuple{1.5, 2e6, 0.65}, {7.5, 0.9e6, 0.55}, {12.5, 0.6e6, 0.45}}) {
     j["moisture"]["value_percent"] = w;
@@ -107,7 +107,7 @@ TEST_CASE("A scene's moisture picks the Table 4 group; out-of-range moisture is 
   CHECK_THAT(problems(j), Catch::Contains("a moisture law needs the scene's moisture"));
 }
 
-TEST_CASE("Swelling: radius, density and moduli follow the rules; solid mass is conserved", "[moisture][swelling]") {
+TEST_CASE("Swelling: radius, density and moduli follow the rules, solid mass is conserved", "[moisture][swelling]") {
   const double rho_s = 800, X = 0.25, w = 20;  // oak sawdust, 20 % dry basis
   const SwollenGrain g = swell(rho_s, X, w, 1.0, 1000, false, 0.02);
   CHECK(g.volume_factor == Approx(1 + X * rho_s / 1000).epsilon(1e-15));

@@ -1,0 +1,299 @@
+#include "scenes/DirectShearScene.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "core/Integrator.hpp"
+#include "core/JsonReader.hpp"
+
+namespace gp {
+
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+int wall(const System& s, const std::string& name) { return find_wall(s, name, "direct_shear"); }
+// Mean and standard deviation of y over the points with lo <= x <= hi; NaN when there are none.
+void window_stats(const std::vector<double>& x, const std::vector<double>& y, double lo, double hi, double& mean, double& sd) {
+  double s = 0, s2 = 0;
+  int n = 0;
+  for (std::size_t k = 0; k < x.size(); ++k)
+    if (x[k] >= lo && x[k] <= hi) { s += y[k]; s2 += y[k] * y[k]; ++n; }
+  mean = n ? s / n : std::nan("");
+  sd = n > 1 ? std::sqrt(std::max(0.0, (s2 - s * s / n) / (n - 1))) : std::nan("");
+}
+}  // namespace
+
+std::vector<std::string> DirectShearScene::columns() const {
+  return {"time_s", "phase", "shear_displacement_m", "shear_force_N", "shear_stress_Pa", "normal_stress_Pa", "sample_height_m",
+          "lower_ring_reaction_N", "kinetic_energy_J", "contacts", "porosity"};
+}
+
+void DirectShearScene::start(System& s) {
+  gravity_ = s.gravity;
+  s.gravity = gravity_ * c_.settle_gravity_factor;
+  base_ = wall(s, c_.cell + "/base");
+  lower_ = wall(s, c_.cell + "/lower_ring");
+  lower_rim_ = wall(s, c_.cell + "/lower_rim");
+  upper_ = wall(s, c_.cell + "/upper_ring");
+  upper_rim_ = wall(s, c_.cell + "/upper_rim");
+  lid_ = wall(s, c_.cell + "/lid");
+  diameter_ = 2 * s.walls[upper_].radius;
+  area_ = kPi * 0.25 * diameter_ * diameter_;
+  base_z_ = s.walls[base_].point.z;
+  ring_x0_ = s.walls[upper_].point.x;
+  const double top = particles_top(s);
+  if (s.walls[lid_].point.z < top)
+    throw SceneError("direct_shear: the lid (the top of the filling ring) is at z = " + std::to_string(s.walls[lid_].point.z) +
+                     " m, below the top of the particles (" + std::to_string(top) + " m): raise \"filling_height_m\"\n");
+  const double travel = c_.preshear_displacement + c_.max_displacement_fraction * diameter_;
+  est_total_ = c_.settle_max_time + 2 * c_.hold_time + travel / c_.shear_speed;
+}
+
+double DirectShearScene::normal_stress(const System& s) const { return s.walls[lid_].normal_force / area_; }
+
+double DirectShearScene::shear_force(const System& s) const {
+  return -(s.walls[upper_].force.x + s.walls[upper_rim_].force.x + s.walls[lid_].force.x);
+}
+
+double DirectShearScene::shear_displacement(const System& s) const {
+  return phase_ == Phase::Shear || phase_ == Phase::Done ? s.walls[upper_].point.x - shear_x0_ : 0.0;
+}
+
+void DirectShearScene::row(const System& s, std::vector<double>& out) const {
+  const bool lid_down = phase_ != Phase::Settle;
+  const double h = lid_down ? s.walls[lid_].point.z - base_z_ : particles_top(s) - base_z_;
+  out = {s.time,
+         double(int(phase_)),
+         shear_displacement(s),
+         shear_force(s),
+         shear_force(s) / area_,
+         normal_stress(s),
+         h,
+         s.walls[lower_].force.x + s.walls[lower_rim_].force.x + s.walls[base_].force.x,
+         kinetic_energy(s),
+         double(s.contacts_pp),
+         1 - s.solid_volume / (area_ * h)};
+}
+
+void DirectShearScene::servo_lid(System& s, double stress, double vx) {
+  MotionStage st;
+  st.kind = MotionStage::Kind::Servo;
+  st.velocity = {vx, 0, 0};
+  st.speed = c_.servo_speed;
+  st.force = stress * area_;
+  st.integral_time = c_.servo_integral_time >= 0 ? c_.servo_integral_time
+                                                 : 0.05 * c_.max_displacement_fraction * diameter_ / c_.shear_speed;
+  st.label = "servo";
+  restart_motion(s.walls[lid_], {st});
+  held_since_ = -1;
+}
+
+void DirectShearScene::move_rings(System& s, double vx) {
+  for (int w : {upper_, upper_rim_}) {
+    std::vector<MotionStage> stages;
+    if (vx != 0) {
+      MotionStage st;
+      st.kind = MotionStage::Kind::Move;
+      st.velocity = {vx, 0, 0};
+      st.label = "shear";
+      stages.push_back(st);
+    }
+    restart_motion(s.walls[w], std::move(stages));
+  }
+}
+
+void DirectShearScene::lower_lid(System& s) {
+  settle_time_ = s.time;
+  s.gravity = gravity_;
+  s.walls[lid_].point.z = particles_top(s);  // it touched nothing above them
+  servo_lid(s, c_.consolidation_stress, 0);
+  phase_ = Phase::Consolidate;
+  phase_start_ = s.time;
+  rebuild_neighbors(s);  // the lid jumped
+}
+
+bool DirectShearScene::held(const System& s, double target) {
+  if (std::abs(normal_stress(s) / target - 1) <= c_.servo_tolerance) {
+    if (held_since_ < 0) held_since_ = s.time;
+  } else {
+    held_since_ = -1;
+  }
+  if (held_since_ >= 0 && s.time - held_since_ >= c_.hold_time) return true;
+  if (s.time - phase_start_ >= c_.max_hold_time) {
+    ++servo_timeouts_;
+    return true;
+  }
+  return false;
+}
+
+bool DirectShearScene::after_step(System& s) {
+  switch (phase_) {
+    case Phase::Settle: {
+      if (s.time < c_.settle_min_time || s.step % 20 != 0) return false;
+      double vmax2 = 0;
+      for (const auto& v : s.p.v) vmax2 = std::max(vmax2, norm2(v));
+      if (vmax2 < c_.settle_speed * c_.settle_speed || s.time >= c_.settle_max_time) lower_lid(s);
+      return false;
+    }
+    case Phase::Consolidate: {
+      if (!held(s, c_.consolidation_stress)) return false;
+      h_consolidated_ = s.walls[lid_].point.z - base_z_;
+      porosity_consolidated_ = 1 - s.solid_volume / (area_ * h_consolidated_);
+      phase_start_ = s.time;
+      move_rings(s, c_.shear_speed);
+      if (c_.preshear_displacement > 0) {
+        servo_lid(s, c_.consolidation_stress, c_.shear_speed);
+        phase_ = Phase::Preshear;
+      } else {
+        servo_lid(s, c_.normal_stress, c_.shear_speed);
+        shear_x0_ = s.walls[upper_].point.x;
+        phase_ = Phase::Shear;
+      }
+      return false;
+    }
+    case Phase::Preshear: {
+      if (s.walls[upper_].point.x - ring_x0_ < c_.preshear_displacement) return false;
+      move_rings(s, 0);
+      servo_lid(s, c_.normal_stress, 0);
+      phase_ = Phase::ChangeStress;
+      phase_start_ = s.time;
+      return false;
+    }
+    case Phase::ChangeStress: {
+      if (!held(s, c_.normal_stress)) return false;
+      move_rings(s, c_.shear_speed);
+      servo_lid(s, c_.normal_stress, c_.shear_speed);
+      shear_x0_ = s.walls[upper_].point.x;
+      phase_ = Phase::Shear;
+      phase_start_ = s.time;
+      return false;
+    }
+    case Phase::Shear: {
+      const double d = shear_displacement(s);
+      if (d_.empty() || d - d_.back() >= 1e-4 * diameter_) {
+        d_.push_back(d);
+        tau_.push_back(shear_force(s) / area_);
+        sigma_.push_back(normal_stress(s));
+      }
+      if (d < c_.max_displacement_fraction * diameter_) return false;
+      move_rings(s, 0);
+      restart_motion(s.walls[lid_], {});
+      phase_ = Phase::Done;
+      return true;
+    }
+    case Phase::Done: return true;
+  }
+  return true;
+}
+
+double DirectShearScene::progress(const System& s) const {
+  const double travel = c_.max_displacement_fraction * diameter_;
+  switch (phase_) {
+    case Phase::Settle: return 0.3 * std::min(1.0, s.time / std::max(c_.settle_max_time, 1e-30));
+    case Phase::Consolidate: return 0.35;
+    case Phase::Preshear: return 0.35 + 0.2 * std::clamp((s.walls[upper_].point.x - ring_x0_) / c_.preshear_displacement, 0.0, 1.0);
+    case Phase::ChangeStress: return 0.55;
+    case Phase::Shear: return 0.6 + 0.4 * std::clamp(shear_displacement(s) / travel, 0.0, 1.0);
+    case Phase::Done: return 1;
+  }
+  return 1;
+}
+
+std::string DirectShearScene::phase() const {
+  switch (phase_) {
+    case Phase::Settle: return "settle";
+    case Phase::Consolidate: return "consol";
+    case Phase::Preshear: return "preshear";
+    case Phase::ChangeStress: return "unload";
+    case Phase::Shear: return "shear";
+    case Phase::Done: return "done";
+  }
+  return "?";
+}
+
+void DirectShearScene::summary(const System& s, std::map<std::string, double>& values, std::ostream& out) const {
+  const double read = c_.reading_fraction * diameter_, w = c_.reading_window_fraction * diameter_;
+  double tau_read, tau_sd, sigma_read, sigma_sd;
+  window_stats(d_, tau_, read - w, read + w, tau_read, tau_sd);
+  window_stats(d_, sigma_, read - w, read + w, sigma_read, sigma_sd);
+  // Peak of the shear stress averaged over the same window width (a single step's value is noise).
+  double peak = std::nan(""), d_peak = std::nan("");
+  for (std::size_t k = 0; k < d_.size(); ++k) {
+    if (d_[k] < w || d_[k] > d_.back() - w) continue;
+    double m, sd;
+    window_stats(d_, tau_, d_[k] - w, d_[k] + w, m, sd);
+    if (!(m <= peak)) { peak = m; d_peak = d_[k]; }
+  }
+  // How well the servo held the normal stress while shearing: mean and spread of sigma / target - 1.
+  double dev_mean, dev_sd;
+  std::vector<double> dev(sigma_.size());
+  for (std::size_t k = 0; k < sigma_.size(); ++k) dev[k] = sigma_[k] / c_.normal_stress - 1;
+  window_stats(d_, dev, 0, 1e300, dev_mean, dev_sd);
+  values["normal_stress_Pa"] = c_.normal_stress;
+  values["consolidation_stress_Pa"] = c_.consolidation_stress;
+  values["shear_stress_at_reading_Pa"] = tau_read;
+  values["shear_stress_at_reading_sd_Pa"] = tau_sd;
+  values["normal_stress_at_reading_Pa"] = sigma_read;
+  values["peak_shear_stress_Pa"] = peak;
+  values["displacement_at_peak_m"] = d_peak;
+  values["stress_ratio_at_reading"] = tau_read / sigma_read;
+  values["mobilised_friction_angle_deg"] = std::atan(tau_read / sigma_read) * 180 / kPi;
+  values["servo_normal_stress_deviation_mean"] = dev_mean;
+  values["servo_normal_stress_deviation_sd"] = dev_sd;
+  values["servo_timeouts"] = servo_timeouts_;
+  // Inertial number of the shear band, I = gamma_dot d sqrt(rho / sigma), with the band taken as 10
+  // mean diameters thick (gamma_dot = v / 10 d), with the density the dynamics see (mass scaling
+  // included): quasi-static below about 1e-3 (GDR MiDi 2004).
+  double vol = 0, mass = 0;
+  for (std::size_t i = 0; i < s.p.size(); ++i) {
+    vol += 4.18879020478639 * s.p.r[i] * s.p.r[i] * s.p.r[i];
+    mass += s.p.m[i];
+  }
+  const double inertial = s.p.size() ? 0.1 * c_.shear_speed * std::sqrt(mass / vol / c_.normal_stress) : std::nan("");
+  values["inertial_number"] = inertial;
+  values["sample_height_consolidated_m"] = h_consolidated_;
+  values["porosity_consolidated"] = porosity_consolidated_;
+  char b[320];
+  std::snprintf(b, sizeof b, "  settled after %.4g s; consolidated at %.4g kPa: sample height %.4g mm, porosity %.4f\n", settle_time_,
+                c_.consolidation_stress / 1e3, h_consolidated_ * 1e3, porosity_consolidated_);
+  out << b;
+  std::snprintf(b, sizeof b,
+                "  shear at %.4g kPa: tau at dl/D = %.3g: %.4g kPa (sd %.3g kPa over +-%.3g D), tau/sigma = %.4f (%.2f deg)\n",
+                c_.normal_stress / 1e3, c_.reading_fraction, tau_read / 1e3, tau_sd / 1e3, c_.reading_window_fraction,
+                tau_read / sigma_read, values["mobilised_friction_angle_deg"]);
+  out << b;
+  std::snprintf(b, sizeof b, "  peak tau %.4g kPa at dl = %.4g mm; the servo held sigma at %+.2f %% (sd %.2f %%) of the target\n",
+                peak / 1e3, d_peak * 1e3, 100 * dev_mean, 100 * dev_sd);
+  out << b;
+  std::snprintf(b, sizeof b, "  inertial number of the shear band (10 diameters thick) %.3g%s\n", inertial,
+                inertial > 1e-3 ? ": above 1e-3, not quasi-static: lower the shear speed or the mass scaling" : " (quasi-static)");
+  out << b;
+  if (servo_timeouts_ > 0)
+    out << "  warning: the servo did not hold the lid stress within " << 100 * c_.servo_tolerance << " % for " << c_.hold_time
+        << " s within " << c_.max_hold_time << " s (" << servo_timeouts_
+        << " time); the test went on: lower /direct_shear/servo/max_speed_m_s or raise max_wait_s\n";
+  (void)s;
+}
+
+void DirectShearScene::save_state(std::vector<double>& out) const {
+  out = {gravity_.x, gravity_.y, gravity_.z, double(int(phase_)), est_total_, settle_time_, phase_start_, held_since_, ring_x0_, shear_x0_, h_consolidated_,
+         porosity_consolidated_, double(servo_timeouts_), double(d_.size())};
+  out.insert(out.end(), d_.begin(), d_.end());
+  out.insert(out.end(), tau_.begin(), tau_.end());
+  out.insert(out.end(), sigma_.begin(), sigma_.end());
+}
+
+void DirectShearScene::load_state(const std::vector<double>& in) {
+  StateReader get(in);
+  gravity_.x = get(); gravity_.y = get(); gravity_.z = get();
+  phase_ = Phase(int(get()));
+  est_total_ = get(); settle_time_ = get(); phase_start_ = get(); held_since_ = get(); ring_x0_ = get(); shear_x0_ = get();
+  h_consolidated_ = get(); porosity_consolidated_ = get(); servo_timeouts_ = int(get());
+  const std::size_t n = std::size_t(get());
+  for (auto* a : {&d_, &tau_, &sigma_}) {
+    a->assign(n, 0.0);
+    for (double& x : *a) x = get();
+  }
+}
+
+}  // namespace gp

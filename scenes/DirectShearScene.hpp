@@ -1,0 +1,57 @@
+// DirectShearScene: the Jenike direct shear test (seed 003, wheat, PFC3D; seed 000, biomass; ASTM
+// D6128) in a "shear_cell" wall. Phases: settle under gravity (lid parked above the grains);
+// consolidate (the lid is lowered onto the grains and a servo holds the consolidation stress);
+// optional pre-shear (upper ring and lid move sideways at that stress); change of stress (rings
+// stopped, the servo moves to the test's normal stress); shear (upper ring and lid move sideways at
+// constant speed while the lid holds the normal stress).
+//   normal stress sigma = lid force / (pi D^2 / 4); shear stress tau = sideways force the grains put
+//   on the upper ring, its rim and the lid / (pi D^2 / 4) (seed 003, eq. 6), read at the shear
+//   displacement dl = 0.05 D (averaged over a window), and its peak.
+// One normal stress per run: a sweep over /direct_shear/normal_stress_Pa gives the yield locus
+// tau = C + sigma tan(phi) (granupress fit-law --law yield_locus).
+#pragma once
+#include "core/SceneController.hpp"
+#include "core/SceneSpec.hpp"
+
+namespace gp {
+
+class DirectShearScene final : public SceneController {
+ public:
+  explicit DirectShearScene(const DirectShearSpec& spec) : c_(spec) {}
+  std::vector<std::string> columns() const override;
+  void start(System& s) override;
+  void row(const System& s, std::vector<double>& out) const override;
+  bool after_step(System& s) override;
+  double progress(const System& s) const override;
+  std::string phase() const override;
+  double expected_duration() const override { return est_total_; }
+  double expected_impact_speed(const System&) const override { return std::max({2 * c_.shear_speed, c_.servo_speed, 0.5}); }
+  void summary(const System& s, std::map<std::string, double>& values, std::ostream& out) const override;
+  void save_state(std::vector<double>& out) const override;
+  void load_state(const std::vector<double>& in) override;
+
+  double area() const { return area_; }
+  double normal_stress(const System& s) const;   // lid force / area [Pa]
+  double shear_force(const System& s) const;     // on the moving parts, against the motion [N]
+  double shear_displacement(const System& s) const;  // of the upper ring since the shear test began [m]
+
+ private:
+  enum class Phase { Settle, Consolidate, Preshear, ChangeStress, Shear, Done };
+  void lower_lid(System& s);
+  void servo_lid(System& s, double stress, double vx);
+  void move_rings(System& s, double vx);
+  // Servo bookkeeping: true once the lid stress has stayed within tolerance of `target` for hold_time.
+  bool held(const System& s, double target);
+  DirectShearSpec c_;
+  Phase phase_ = Phase::Settle;
+  int base_ = -1, lower_ = -1, lower_rim_ = -1, upper_ = -1, upper_rim_ = -1, lid_ = -1;
+  Vec3 gravity_;  // the scene's (settling may use more)
+  double area_ = 0, diameter_ = 0, base_z_ = 0, est_total_ = 0;
+  double settle_time_ = 0, phase_start_ = 0, held_since_ = -1, ring_x0_ = 0, shear_x0_ = 0;
+  double h_consolidated_ = 0, porosity_consolidated_ = 0;
+  int servo_timeouts_ = 0;
+  // The shear test, thinned to a point per 1e-4 D of travel: displacement, tau, sigma.
+  std::vector<double> d_, tau_, sigma_;
+};
+
+}  // namespace gp

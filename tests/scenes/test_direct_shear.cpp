@@ -1,0 +1,118 @@
+// Jenike direct shear (seeds 003 and 000) on a small cell, in seconds: frictionless spheres shear at
+// a far lower stress ratio tau/sigma than spheres with mu = 0.5; the servo holds the lid's normal
+// stress while shearing; the lower ring takes the shear force the upper ring puts in (the grains'
+// momentum changes little); and the shear cell's walls behave as the rings and rims they are.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <filesystem>
+#include <omp.h>
+#include <sstream>
+
+#include "core/JsonReader.hpp"
+#include "core/SceneRunner.hpp"
+#include "scenes/SceneTypes.hpp"
+
+using namespace gp;
+
+namespace {
+
+json scene(double mu) {
+  return {
+      {"scene", "direct_shear"},
+      {"materials", {{{"name", "grain"}, {"density_kg_m3", 1050}, {"young_Pa", 2e7}, {"poisson", 0.25}},
+                     {{"name", "steel"}, {"density_kg_m3", 7800}, {"young_Pa", 2.1e11}, {"poisson", 0.3}}}},
+      {"interactions", {{{"materials", {"grain", "grain"}}, {"restitution", 0.4}, {"sliding_friction", mu}},
+                        {{"materials", {"grain", "steel"}}, {"restitution", 0.4}, {"sliding_friction", 0.2}}}},
+      {"particles", {{"generator", "random_insertion"}, {"count", 900}, {"material", "grain"}, {"seed", 5},
+                     {"radius_m", {{"distribution", "uniform"}, {"min_m", 0.00045}, {"max_m", 0.00055}}},
+                     {"region", {{"type", "cylinder"}, {"center_xy_m", {0, 0}}, {"radius_m", 0.0055}, {"z_min_m", 0.0005}, {"z_max_m", 0.022}}}}},
+      {"walls", {{{"name", "cell"}, {"type", "shear_cell"}, {"material", "steel"}, {"diameter_m", 0.012}, {"lower_height_m", 0.003},
+                  {"upper_height_m", 0.003}, {"filling_height_m", 0.017}}}},
+      {"time_step", {{"fraction_of_critical", 0.5}}},
+      {"direct_shear",
+       {{"cell_wall", "cell"}, {"settle", {{"max_time_s", 0.3}, {"min_time_s", 0.1}, {"speed_m_s", 0.01}}},
+        {"normal_stress_Pa", 1e4}, {"servo", {{"max_speed_m_s", 0.02}, {"hold_s", 0.002}}}, {"shear_speed_m_s", 0.05},
+        {"max_displacement_fraction", 0.08}}},
+      {"output", {{"series_interval_s", 1e-4}}}};
+}
+
+RunOutcome run(const json& j, const std::string& name) {
+  omp_set_num_threads(1);  // 900 grains: one thread is faster than two
+  const SceneSpec spec = read_scene_text(j.dump(), name + ".json");
+  BuiltScene b = build_scene(spec, make_scene_controller(spec));
+  RunOptions opt;
+  opt.out_dir = (std::filesystem::temp_directory_path() / ("gp_shear_" + name)).string();
+  opt.quiet = true;
+  std::ostringstream log;
+  RunOutcome r = run_scene(spec, b, opt, log);
+  INFO(log.str());
+  REQUIRE(r.exit_code == 0);
+  return r;
+}
+
+}  // namespace
+
+TEST_CASE("Shear cell walls: rings open outside, rims are thin annuli", "[scene][shear]") {
+  const SceneSpec spec = read_scene_text(scene(0.5).dump(), "cell.json");
+  auto find = [&](const std::string& n) -> const Wall& {
+    for (const Wall& w : spec.walls)
+      if (w.name == n) return w;
+    FAIL("no wall " << n);
+    return spec.walls[0];
+  };
+  double dist;
+  Vec3 n;
+  const Wall& upper = find("cell/upper_ring");
+  REQUIRE(upper.distance({0.005, 0, 0.004}, dist, n));  // inside, 1 mm from the wall
+  CHECK(dist == Approx(0.001));
+  CHECK(n.x == Approx(1));
+  CHECK_FALSE(upper.distance({0.0065, 0, 0.004}, dist, n));  // beyond the ring: not its inner surface
+  CHECK_FALSE(upper.distance({0.005, 0, 0.002}, dist, n));   // below the shear plane: the lower ring's
+  const Wall& lower_rim = find("cell/lower_rim");
+  REQUIRE(lower_rim.distance({0.0065, 0, 0.0035}, dist, n));  // on the lower ring's top face
+  CHECK(dist == Approx(0.0005));
+  CHECK(n.z == Approx(-1));
+  CHECK_FALSE(lower_rim.distance({0.005, 0, 0.0035}, dist, n));   // over the opening
+  CHECK_FALSE(lower_rim.distance({0.0065, 0, 0.0025}, dist, n));  // its centre passed the plate
+  const Wall& upper_rim = find("cell/upper_rim");
+  REQUIRE(upper_rim.distance({0.0065, 0, 0.0025}, dist, n));  // under the upper ring's bottom face
+  CHECK(n.z == Approx(1));
+  const Wall& lid = find("cell/lid");
+  CHECK(lid.point.z == Approx(0.023));
+  CHECK(lid.radius == Approx(0.006));
+}
+
+TEST_CASE("Direct shear: frictionless spheres shear far more easily than mu = 0.5 spheres, and the servo holds sigma",
+          "[scene][shear]") {
+  const RunOutcome smooth = run(scene(0.0), "mu0"), rough = run(scene(0.5), "mu5");
+  const double r0 = smooth.summary.at("stress_ratio_at_reading"), r5 = rough.summary.at("stress_ratio_at_reading");
+  WARN("direct shear: tau/sigma at dl/D = 0.05: mu = 0: " << r0 << " (" << smooth.summary.at("mobilised_friction_angle_deg")
+                                                          << " deg), mu = 0.5: " << r5 << " ("
+                                                          << rough.summary.at("mobilised_friction_angle_deg") << " deg)");
+  // Frictionless sphere packings shear at tau/sigma of about 0.1-0.2 (friction angle 5-11 degrees,
+  // from dilatancy alone); with mu = 0.5 dense packings reach 0.45-0.65 at the peak (friction angle
+  // 24-33 degrees, e.g. Thornton 2000). Allowed: the frictionless ratio below 0.3 and below half the
+  // frictional one, the frictional one in 0.3-0.9 (a small cell of loose-poured grains).
+  CHECK(r0 > 0);
+  CHECK(r0 < 0.3);
+  CHECK(r0 < 0.5 * r5);
+  CHECK(r5 > 0.3);
+  CHECK(r5 < 0.9);
+  for (const RunOutcome* r : {&smooth, &rough}) {
+    // The servo held the lid at 10 kPa within 5 % on average while the ring moved.
+    CHECK(std::abs(r->summary.at("servo_normal_stress_deviation_mean")) < 0.05);
+    CHECK(r->summary.at("servo_timeouts") == 0);
+    CHECK(r->summary.at("peak_shear_stress_Pa") >= r->summary.at("shear_stress_at_reading_Pa") - 1e-9);
+  }
+  // Force balance while shearing: the sideways force on the lower ring, rim and base balances the
+  // one the upper parts take (the grains' momentum changes little), within 10 % of the shear force
+  // averaged over the shear phase.
+  double f_up = 0, f_low = 0;
+  int n = 0;
+  for (const auto& row : rough.rows)
+    if (row[1] == 4 && row[2] > 0.01 * 0.012) { f_up += row[3]; f_low += row[7]; ++n; }
+  REQUIRE(n > 10);
+  INFO("mean shear force " << f_up / n << " N, lower reaction " << f_low / n << " N");
+  CHECK(std::abs(f_low / n - f_up / n) < 0.1 * std::abs(f_up / n));
+}
