@@ -70,8 +70,8 @@ std::string settings_used_json(const SceneSpec& spec, const BuiltScene& b, int t
     const DiePressingSpec& d = *spec.die_pressing;
     j["die_pressing"] = {{"punch_speed_m_s", d.punch_speed}, {"target_strain", d.target_strain}, {"target_stress_Pa", d.target_stress},
                          {"hold_time_s", d.hold_time}, {"withdraw", d.withdraw}, {"withdraw_speed_m_s", d.withdraw_speed},
-                         {"settle_max_time_s", d.settle_max_time}, {"settle_min_time_s", d.settle_min_time},
-                         {"settle_speed_m_s", d.settle_speed}, {"settle_gravity_factor", d.settle_gravity_factor},
+                         {"settle_max_time_s", d.settle.max_time}, {"settle_min_time_s", d.settle.min_time},
+                         {"settle_speed_m_s", d.settle.speed}, {"settle_gravity_factor", d.settle.gravity_factor},
                          {"report_strains", d.report_strains}, {"report_stress_Pa", d.report_stress}};
   }
   if (spec.crush)
@@ -79,9 +79,20 @@ std::string settings_used_json(const SceneSpec& spec, const BuiltScene& b, int t
   if (spec.confined)
     j["confined_compression"] = {{"lid_speed_m_s", spec.confined->lid_speed}, {"reference_pressure_Pa", spec.confined->reference_pressure},
                                  {"unload", spec.confined->unload}, {"lateral_axis", spec.confined->lateral_axis == 0 ? "x" : "y"},
-                                 {"settle_max_time_s", spec.confined->settle_max_time}, {"settle_speed_m_s", spec.confined->settle_speed},
+                                 {"settle_max_time_s", spec.confined->settle.max_time}, {"settle_speed_m_s", spec.confined->settle.speed},
                                  {"report_pressures_Pa", spec.confined->report_pressures},
                                  {"fit_window_fraction", spec.confined->window_fraction}};
+  if (spec.direct_shear) {
+    const DirectShearSpec& d = *spec.direct_shear;
+    j["direct_shear"] = {{"normal_stress_Pa", d.normal_stress}, {"consolidation_stress_Pa", d.consolidation_stress},
+                         {"shear_speed_m_s", d.shear_speed}, {"preshear_displacement_m", d.preshear_displacement},
+                         {"servo_max_speed_m_s", d.servo_speed}, {"servo_integral_time_s", d.servo_integral_time},
+                         {"servo_tolerance", d.servo_tolerance}, {"servo_hold_s", d.hold_time}, {"servo_max_wait_s", d.max_hold_time},
+                         {"reading_displacement_fraction", d.reading_fraction}, {"reading_window_fraction", d.reading_window_fraction},
+                         {"max_displacement_fraction", d.max_displacement_fraction}, {"settle_max_time_s", d.settle.max_time},
+                         {"settle_min_time_s", d.settle.min_time}, {"settle_speed_m_s", d.settle.speed},
+                         {"settle_gravity_factor", d.settle.gravity_factor}};
+  }
   if (spec.type == "generic") j["stop_time_s"] = spec.stop_time;
   return j.dump(1);
 }

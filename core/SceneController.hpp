@@ -1,6 +1,7 @@
 // SceneController: what a scene type adds to the generic run loop: its phases, its series columns,
 // when it is done, and its summary. One implementation per scene type (scenes/).
 #pragma once
+#include <cmath>
 #include <map>
 #include <ostream>
 #include <stdexcept>
@@ -8,6 +9,7 @@
 #include <vector>
 
 #include "core/JsonReader.hpp"
+#include "core/SceneSpec.hpp"
 #include "core/System.hpp"
 
 namespace gp {
@@ -42,6 +44,18 @@ inline double particles_top(const System& s) {
   double top = -1e300;
   for (std::size_t i = 0; i < s.p.size(); ++i) top = top > s.p.x[i].z + s.p.r[i] ? top : s.p.x[i].z + s.p.r[i];
   return top;
+}
+// Speed of the fastest particle [m/s].
+inline double fastest_speed(const System& s) {
+  double v2 = 0;
+  for (const auto& v : s.p.v) v2 = v2 > norm2(v) ? v2 : norm2(v);
+  return std::sqrt(v2);
+}
+// Settling is over (checked every 20 steps after min_time): the fastest particle is slower than
+// `speed`, or max_time has passed.
+inline bool settling_over(const System& s, const SettleSpec& st) {
+  if (s.time < st.min_time || s.step % 20 != 0) return false;
+  return s.time >= st.max_time || fastest_speed(s) < st.speed;
 }
 // Gives a wall a new list of stages starting now, from where it is (a "move back" returns here).
 inline void restart_motion(Wall& w, std::vector<MotionStage> stages) {

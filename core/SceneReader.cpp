@@ -551,6 +551,18 @@ std::vector<std::string> wall_names(const SceneSpec& s) {
   return names;
 }
 
+// "settle": {"max_time_s", "min_time_s", "speed_m_s"[, "gravity_factor"]}, shared by the scene types
+// that let grains settle before their test.
+void read_settle(JsonObject& o, SettleSpec& st, bool with_gravity_factor) {
+  auto so = o.object("settle");
+  if (!so) return;
+  st.max_time = so->number("max_time_s", 0, kInf, st.max_time, false, "s");
+  st.min_time = so->number("min_time_s", 0, st.max_time, std::min(st.min_time, st.max_time), false, "s");
+  st.speed = so->number("speed_m_s", 0, kInf, st.speed, true, "m/s");
+  if (with_gravity_factor) st.gravity_factor = so->number("gravity_factor", 0, 1e7, 1.0, true);
+  so->finish();
+}
+
 CrushSpec read_crush(JsonObject& o, const SceneSpec& s) {
   CrushSpec c;
   const std::vector<std::string> names = wall_names(s);
@@ -575,12 +587,7 @@ ConfinedCompressionSpec read_confined(JsonObject& o, const SceneSpec& s) {
   for (const auto& w : s.walls)
     if (w.name == c.box + "/z+" && !w.motion.stages.empty())
       o.diag().error(o.path() + "/box_wall", "the lid's motion is set by the scene: remove the box's \"motion\"");
-  if (auto st = o.object("settle")) {
-    c.settle_max_time = st->number("max_time_s", 0, kInf, c.settle_max_time, false, "s");
-    c.settle_min_time = st->number("min_time_s", 0, c.settle_max_time, std::min(c.settle_min_time, c.settle_max_time), false, "s");
-    c.settle_speed = st->number("speed_m_s", 0, kInf, c.settle_speed, true, "m/s");
-    st->finish();
-  }
+  read_settle(o, c.settle, false);
   c.lid_speed = o.number("lid_speed_m_s", 0, 1e3, std::nullopt, true, "m/s");
   c.reference_pressure = o.number("reference_pressure_Pa", 0, kInf, c.reference_pressure, true, "Pa");
   c.unload = o.boolean("unload", true);
@@ -601,13 +608,7 @@ DirectShearSpec read_direct_shear(JsonObject& o, const SceneSpec& s) {
   bool found = false;
   for (const auto& w : s.walls) found = found || w.name == c.cell + "/lid";
   if (!found && !c.cell.empty()) o.diag().error(o.path() + "/cell_wall", "\"" + c.cell + "\" is not a wall of type \"shear_cell\"");
-  if (auto st = o.object("settle")) {
-    c.settle_max_time = st->number("max_time_s", 0, kInf, c.settle_max_time, false, "s");
-    c.settle_min_time = st->number("min_time_s", 0, c.settle_max_time, std::min(c.settle_min_time, c.settle_max_time), false, "s");
-    c.settle_speed = st->number("speed_m_s", 0, kInf, c.settle_speed, true, "m/s");
-    c.settle_gravity_factor = st->number("gravity_factor", 0, 1e7, 1.0, true);
-    st->finish();
-  }
+  read_settle(o, c.settle, true);
   c.normal_stress = o.number("normal_stress_Pa", 0, kInf, std::nullopt, true, "Pa");
   c.consolidation_stress = o.number("consolidation_stress_Pa", 0, kInf, c.normal_stress, true, "Pa");
   if (auto sv = o.object("servo")) {
@@ -636,13 +637,7 @@ DiePressingSpec read_die_pressing(JsonObject& o, const SceneSpec& s) {
   d.die = o.string("die_wall", names);
   d.punch = o.string("punch_wall", names);
   d.floor = o.string("floor_wall", names);
-  if (auto st = o.object("settle")) {
-    d.settle_max_time = st->number("max_time_s", 0, kInf, d.settle_max_time, false, "s");
-    d.settle_min_time = st->number("min_time_s", 0, d.settle_max_time, std::min(d.settle_min_time, d.settle_max_time), false, "s");
-    d.settle_speed = st->number("speed_m_s", 0, kInf, d.settle_speed, true, "m/s");
-    d.settle_gravity_factor = st->number("gravity_factor", 0, 1e7, 1.0, true);
-    st->finish();
-  }
+  read_settle(o, d.settle, true);
   d.punch_speed = o.number("punch_speed_m_s", 0, 1e3, std::nullopt, true, "m/s");
   d.target_strain = o.number("target_strain", 0, 0.95, 0.0, false);
   d.target_stress = o.number("target_stress_Pa", 0, kInf, 0.0, false, "Pa");

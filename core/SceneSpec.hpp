@@ -16,13 +16,19 @@
 
 namespace gp {
 
+// Settling before a test: settled when the fastest particle is slower than `speed` after
+// `min_time`, at the latest at `max_time`; gravity x `gravity_factor` meanwhile (small, stiff beds
+// settle in microseconds instead of milliseconds), back to the scene's for the test.
+struct SettleSpec {
+  double max_time = 0.5;     // [s]
+  double min_time = 0.02;    // [s]
+  double speed = 0.005;      // [m/s]
+  double gravity_factor = 1;
+};
+
 struct DiePressingSpec {
   std::string die, punch, floor;  // wall names
-  double settle_max_time = 0.5;   // [s]
-  double settle_min_time = 0.02;  // [s]
-  double settle_speed = 0.005;    // settled when the fastest particle is slower than this [m/s]
-  double settle_gravity_factor = 1;  // gravity x this while settling (small, stiff beds settle in
-                                     // microseconds instead of milliseconds); back to 1 for pressing
+  SettleSpec settle;
   double punch_speed = 0.1;       // [m/s]
   double target_strain = 0;       // stop pressing at this strain (0: unused)
   double target_stress = 0;       // or at this punch stress [Pa] (0: unused)
@@ -39,7 +45,7 @@ struct DiePressingSpec {
 // moves back up. Lateral pressure is read on the box's faces normal to `lateral_axis`.
 struct ConfinedCompressionSpec {
   std::string box;                 // name of a "box" wall: its planes box/x-, ..., box/z+ (the lid)
-  double settle_max_time = 0.5, settle_min_time = 0.02, settle_speed = 0.005;  // [s], [s], [m/s]
+  SettleSpec settle;                // (no gravity factor)
   double lid_speed = 0.05;         // [m/s]
   double reference_pressure = 1e5; // [Pa]
   bool unload = true;
@@ -55,8 +61,7 @@ struct ConfinedCompressionSpec {
 // sweep over normal_stress_Pa gives the yield locus (granupress fit-law --law yield_locus).
 struct DirectShearSpec {
   std::string cell;                  // name of a "shear_cell" wall
-  double settle_max_time = 0.5, settle_min_time = 0.02, settle_speed = 0.005;  // [s], [s], [m/s]
-  double settle_gravity_factor = 1;  // gravity x this while settling; back to the scene's for the test
+  SettleSpec settle;
   double normal_stress = 0;          // during the shear test [Pa]
   double consolidation_stress = 0;   // while consolidating and pre-shearing [Pa] (default: normal_stress)
   double servo_speed = 0.01;         // the lid's largest servo speed [m/s]

@@ -48,7 +48,7 @@ void ConfinedCompressionScene::start(System& s) {
   if (s.walls[lid_].point.z < top)
     throw SceneError("confined_compression: the box top (the lid) is at z = " + std::to_string(s.walls[lid_].point.z) +
                      " m, below the top of the particles (" + std::to_string(top) + " m): make the box taller\n");
-  est_total_ = c_.settle_max_time + 2 * 0.05 * (top - floor_z_) / c_.lid_speed;
+  est_total_ = c_.settle.max_time + 2 * 0.05 * (top - floor_z_) / c_.lid_speed;
 }
 
 double ConfinedCompressionScene::sample_height(const System& s) const {
@@ -114,10 +114,7 @@ void ConfinedCompressionScene::begin_loading(System& s) {
 bool ConfinedCompressionScene::after_step(System& s) {
   switch (phase_) {
     case Phase::Settle: {
-      if (s.time < c_.settle_min_time || s.step % 20 != 0) return false;
-      double vmax2 = 0;
-      for (const auto& v : s.p.v) vmax2 = std::max(vmax2, norm2(v));
-      if (vmax2 < c_.settle_speed * c_.settle_speed || s.time >= c_.settle_max_time) begin_loading(s);
+      if (settling_over(s, c_.settle)) begin_loading(s);
       return false;
     }
     case Phase::Load:
@@ -141,7 +138,7 @@ bool ConfinedCompressionScene::after_step(System& s) {
 
 double ConfinedCompressionScene::progress(const System& s) const {
   switch (phase_) {
-    case Phase::Settle: return 0.5 * std::min(1.0, s.time / std::max(c_.settle_max_time, 1e-30));
+    case Phase::Settle: return 0.5 * std::min(1.0, s.time / std::max(c_.settle.max_time, 1e-30));
     case Phase::Load: return 0.5 + 0.25 * std::clamp(vertical_pressure(s) / c_.reference_pressure, 0.0, 1.0);
     case Phase::Unload: {
       const double travel = v_.empty() ? 0 : v_.back();

@@ -36,7 +36,7 @@ std::vector<std::string> DiePressingScene::columns() const {
 
 void DiePressingScene::start(System& s) {
   gravity_ = s.gravity;
-  s.gravity = gravity_ * d_.settle_gravity_factor;
+  s.gravity = gravity_ * d_.settle.gravity_factor;
   die_ = find_wall(s, d_.die, "die_pressing");
   punch_ = find_wall(s, d_.punch, "die_pressing");
   floor_ = find_wall(s, d_.floor, "die_pressing");
@@ -60,7 +60,7 @@ void DiePressingScene::start(System& s) {
   for (std::size_t i = 0; i < s.p.size(); ++i) dsum += 2 * s.p.r[i], rho += s.materials[s.p.material[i]].density;
   mean_diameter_ = s.p.size() ? dsum / double(s.p.size()) : 0;
   mean_density_ = s.p.size() ? s.mass_scale * rho / double(s.p.size()) : 0;  // the density the dynamics see
-  est_total_ = d_.settle_max_time + 2 * 0.6 * (top - floor_z_) * std::max(d_.target_strain, 0.3) / d_.punch_speed + d_.hold_time;
+  est_total_ = d_.settle.max_time + 2 * 0.6 * (top - floor_z_) * std::max(d_.target_strain, 0.3) / d_.punch_speed + d_.hold_time;
 }
 
 void DiePressingScene::save_state(std::vector<double>& out) const {
@@ -181,10 +181,10 @@ void DiePressingScene::begin_pressing(System& s) {
 bool DiePressingScene::after_step(System& s) {
   switch (phase_) {
     case Phase::Settle: {
-      if (d_.settle_max_time > 0 && (s.time < d_.settle_min_time || s.step % 20 != 0)) return false;
+      if (d_.settle.max_time > 0 && (s.time < d_.settle.min_time || s.step % 20 != 0)) return false;
       double vmax2 = 0;
       for (const auto& v : s.p.v) vmax2 = std::max(vmax2, norm2(v));
-      if (vmax2 < d_.settle_speed * d_.settle_speed || s.time >= d_.settle_max_time) {
+      if (vmax2 < d_.settle.speed * d_.settle.speed || s.time >= d_.settle.max_time) {
         settle_vmax_ = std::sqrt(vmax2);
         begin_pressing(s);
       }
@@ -268,13 +268,13 @@ void DiePressingScene::summary(const System& s, std::map<std::string, double>& v
   v["settle_fastest_particle_m_s"] = settle_vmax_;
   out << std::setprecision(4);
   out << "  bed height at the start of pressing " << h0_ * 1e3 << " mm, packing fraction " << packing0 << "\n";
-  if (d_.settle_max_time == 0)
+  if (d_.settle.max_time == 0)
     out << "  no settling phase: pressed as placed\n";
-  else if (settle_vmax_ < d_.settle_speed)
+  else if (settle_vmax_ < d_.settle.speed)
     out << "  settled after " << settle_time_ << " s (fastest particle " << settle_vmax_ << " m/s)\n";
   else
     out << "  warning: NOT settled after " << settle_time_ << " s: the fastest particle moved at " << settle_vmax_
-        << " m/s (> " << d_.settle_speed << " m/s, /die_pressing/settle/speed_m_s) when pressing began; give more max_time_s\n";
+        << " m/s (> " << d_.settle.speed << " m/s, /die_pressing/settle/speed_m_s) when pressing began; give more max_time_s\n";
   out << "  peak punch stress " << fmt_stress(max_stress_) << " at strain " << strain_at_max_ << " (packing fraction " << packing_max
       << ")\n";
   out << "  final strain " << strain(s) << ", final stress " << fmt_stress(stress(s)) << "\n";

@@ -30,7 +30,7 @@ std::vector<std::string> DirectShearScene::columns() const {
 
 void DirectShearScene::start(System& s) {
   gravity_ = s.gravity;
-  s.gravity = gravity_ * c_.settle_gravity_factor;
+  s.gravity = gravity_ * c_.settle.gravity_factor;
   base_ = wall(s, c_.cell + "/base");
   lower_ = wall(s, c_.cell + "/lower_ring");
   lower_rim_ = wall(s, c_.cell + "/lower_rim");
@@ -46,7 +46,7 @@ void DirectShearScene::start(System& s) {
     throw SceneError("direct_shear: the lid (the top of the filling ring) is at z = " + std::to_string(s.walls[lid_].point.z) +
                      " m, below the top of the particles (" + std::to_string(top) + " m): raise \"filling_height_m\"\n");
   const double travel = c_.preshear_displacement + c_.max_displacement_fraction * diameter_;
-  est_total_ = c_.settle_max_time + 2 * c_.hold_time + travel / c_.shear_speed;
+  est_total_ = c_.settle.max_time + 2 * c_.hold_time + travel / c_.shear_speed;
 }
 
 double DirectShearScene::normal_stress(const System& s) const { return s.walls[lid_].normal_force / area_; }
@@ -129,10 +129,7 @@ bool DirectShearScene::held(const System& s, double target) {
 bool DirectShearScene::after_step(System& s) {
   switch (phase_) {
     case Phase::Settle: {
-      if (s.time < c_.settle_min_time || s.step % 20 != 0) return false;
-      double vmax2 = 0;
-      for (const auto& v : s.p.v) vmax2 = std::max(vmax2, norm2(v));
-      if (vmax2 < c_.settle_speed * c_.settle_speed || s.time >= c_.settle_max_time) lower_lid(s);
+      if (settling_over(s, c_.settle)) lower_lid(s);
       return false;
     }
     case Phase::Consolidate: {
@@ -189,7 +186,7 @@ bool DirectShearScene::after_step(System& s) {
 double DirectShearScene::progress(const System& s) const {
   const double travel = c_.max_displacement_fraction * diameter_;
   switch (phase_) {
-    case Phase::Settle: return 0.3 * std::min(1.0, s.time / std::max(c_.settle_max_time, 1e-30));
+    case Phase::Settle: return 0.3 * std::min(1.0, s.time / std::max(c_.settle.max_time, 1e-30));
     case Phase::Consolidate: return 0.35;
     case Phase::Preshear: return 0.35 + 0.2 * std::clamp((s.walls[upper_].point.x - ring_x0_) / c_.preshear_displacement, 0.0, 1.0);
     case Phase::ChangeStress: return 0.55;
