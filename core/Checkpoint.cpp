@@ -65,7 +65,8 @@ std::vector<double> wall_numbers(const Wall& w) {
   return v;
 }
 
-void set_wall(Wall& w, const std::vector<double>& v, const std::vector<std::string>& labels, const std::string& file) {
+// format 1 (before servo stages) has no servo force, integral time and integral per stage.
+void set_wall(Wall& w, const std::vector<double>& v, const std::vector<std::string>& labels, const std::string& file, int format) {
   std::size_t k = 0;
   auto get = [&]() {
     if (k >= v.size()) throw std::runtime_error(file + ": wall \"" + w.name + "\": truncated state");
@@ -89,9 +90,11 @@ void set_wall(Wall& w, const std::vector<double>& v, const std::vector<std::stri
     get3(st.velocity);
     st.speed = get();
     st.value = get();
-    st.force = get();
-    st.integral_time = get();
-    st.integral = get();
+    if (format >= 2) {
+      st.force = get();
+      st.integral_time = get();
+      st.integral = get();
+    }
     st.label = q < labels.size() ? labels[q] : "";
   }
 }
@@ -212,6 +215,14 @@ void write_checkpoint(const std::string& path, const System& s, const Checkpoint
   });
 }
 
+// 2 for this version's checkpoints, 1 for those written before servo stages (read as well).
+int checkpoint_format(hid_t f, const std::string& path) {
+  const std::string format = h5::read_attr(f, "format");
+  if (format == "granupress checkpoint 2") return 2;
+  if (format == "granupress checkpoint 1") return 1;
+  throw std::runtime_error(path + ": not a granupress checkpoint (attribute \"format\")");
+}
+
 Checkpoint read_checkpoint(const std::string& path) {
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   if (!std::filesystem::exists(path)) throw std::runtime_error(path + ": no checkpoint here (run with --checkpoint-every, or stop a run with Ctrl-C)");
@@ -219,12 +230,7 @@ Checkpoint read_checkpoint(const std::string& path) {
   if (f < 0) throw std::runtime_error(path + ": not a readable HDF5 file");
   Checkpoint c;
   try {
-    const std::string format = h5::read_attr(f, "format");
-    if (format == "granupress checkpoint 1")
-      throw std::runtime_error(path + ": a checkpoint of an older granupress (format 1, before servo walls); resume it with that "
-                               "version, or start the run again");
-    if (format != "granupress checkpoint 2")
-      throw std::runtime_error(path + ": not a granupress checkpoint (attribute \"format\")");
+    checkpoint_format(f, path);
     c.scene_text = h5::read_attr(f, "scene_json");
     c.scene_file = h5::read_attr(f, "scene_file");
     c.version = h5::read_attr(f, "granupress_version");
@@ -273,6 +279,7 @@ void restore_state(const std::string& path, System& s) {
   hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   if (f < 0) throw std::runtime_error(path + ": not a readable HDF5 file");
   try {
+    const int format = checkpoint_format(f, path);
     const std::size_t n = s.p.size(), nb = s.bonds.size(), nw = s.walls.size();
     s.step = long(attr_number(f, "step", path));
     s.search.rebuilds = long(attr_number(f, "rebuilds", path));
@@ -302,7 +309,7 @@ void restore_state(const std::string& path, System& s) {
       const std::vector<std::string> labels = split_lines(h5::read_attr(wg, "stage_labels"));
       H5Gclose(wg);
       if (wname != s.walls[w].name) throw std::runtime_error(path + ": wall " + std::to_string(w) + " is \"" + wname + "\" in the checkpoint, \"" + s.walls[w].name + "\" in the scene");
-      set_wall(s.walls[w], h5::read_dataset(f, name + "/state"), labels, path);
+      set_wall(s.walls[w], h5::read_dataset(f, name + "/state"), labels, path, format);
     }
     for (Wall& w : s.walls)  // where a shear cell's other ring now is
       if (w.partner >= 0) {

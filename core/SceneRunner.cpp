@@ -564,6 +564,7 @@ RunOutcome run_scene(const SceneSpec& spec, BuiltScene& b, const RunOptions& opt
   // The wall time goes to /run_info, not /summary: /summary is the same for two identical runs.
   res.run_info("wall_time_s", outcome.wall_seconds);
   res.run_info("resumes", L.resumes);
+  if (opt.max_overlap >= 0) res.run_info("max_overlap_override", opt.max_overlap);
   res.run_info("state_bytes", double(memory_use(s).total()));
   res.run_info("peak_resident_bytes", double(peak_resident_bytes()));
   res.summary(values, text);
@@ -593,7 +594,12 @@ RunOutcome resume_run(const std::string& dir, RunOptions opt, int threads, MakeC
   if (threads > 0 && threads != ck.threads)
     log << "note: resuming on " << threads << " threads, the run had " << ck.threads
         << ": the results differ from an uninterrupted run by round-off (the order of additions)\n";
-  const SceneSpec spec = read_scene_text(ck.scene_text, ck.scene_file);
+  SceneSpec spec = read_scene_text(ck.scene_text, ck.scene_file);
+  if (opt.max_overlap >= 0) {
+    log << "note: monitor overlap limit " << opt.max_overlap << " (--max-overlap) instead of the scene's " << spec.max_overlap_fraction
+        << "\n";
+    spec.max_overlap_fraction = opt.max_overlap;
+  }
   BuiltScene b = build_scene(spec, make_controller(spec));
   restore_state(dir + "/checkpoint.h5", b.sys);
   b.controller->load_state(ck.controller);

@@ -52,6 +52,9 @@ struct RunOptions {
   bool quiet = false;
   double checkpoint_every_s = 0;  // wall-clock seconds between checkpoints (0: only on a signal)
   long stop_at_step = -1;         // write a checkpoint and stop after this step (tests, diagnostics)
+  // Resume only: a new overlap limit for the stability monitor (< 0: the scene's). The monitor
+  // only watches; the dynamics do not change, so a run stopped on the limit can go on past it.
+  double max_overlap = -1;
 };
 
 // Exit codes of a run: 0 done, 2 bad input, 3 unstable, 4 stopped at --stop-at-step with a

@@ -55,6 +55,10 @@ int main(int argc, char** argv) {
   resume->add_option("--stop-at-step", stop_at_step, "Write a checkpoint after this step and stop (exit code 4)")
       ->check(CLI::Range(0L, 1L << 62));
   resume->add_flag("--quiet", quiet, "No progress lines");
+  double resume_max_overlap = -1;
+  resume->add_option("--max-overlap", resume_max_overlap, "A new overlap limit for the stability monitor (fraction of the smaller "
+                                                         "radius; the dynamics do not change), e.g. to go on past a stop on the limit")
+      ->check(CLI::Range(0.0, 1.0));
 
   auto* check = app.add_subcommand("check", "Validate a scene and print what the run will be (counts, models, time steps, cost).");
   check->add_option("scene", scene, "Scene file (JSON)")->required();
@@ -187,6 +191,7 @@ int main(int argc, char** argv) {
       opt.quiet = quiet;
       opt.checkpoint_every_s = checkpoint_every.empty() ? -1 : checkpoint_s;
       opt.stop_at_step = stop_at_step;
+      opt.max_overlap = resume_max_overlap;
       gp::install_stop_signals();
       return gp::resume_run(resume_dir, opt, threads, gp::make_scene_controller, std::cout).exit_code;
     }

@@ -162,3 +162,39 @@ TEST_CASE("Checkpoint intervals: seconds, minutes, hours, anything else is refus
     CHECK_THROWS_WITH(parse_duration_seconds(bad), Catch::Contains("30s, 10m, 2h"));
   }
 }
+
+TEST_CASE("resume --max-overlap: a new monitor limit takes effect and the run goes on past a stop on the old one",
+          "[checkpoint]") {
+  const fs::path dir = fresh_dir("overlap");
+  const RunOutcome s1 = run(dir, 4000, 1);
+  REQUIRE(s1.exit_code == kExitStoppedAtStep);
+  // A limit far below the bed's overlaps: stopped at the first check, naming the new limit; the
+  // checkpoint stays (only a finished run removes it).
+  RunOptions tight;
+  tight.quiet = true;
+  tight.checkpoint_every_s = -1;
+  tight.max_overlap = 1e-6;
+  std::ostringstream log;
+  const RunOutcome s2 = resume_run(dir.string(), tight, 1, make_scene_controller, log);
+  CHECK(s2.exit_code == 3);
+  CHECK_THAT(s2.diagnosis, Catch::Matchers::Contains("exceeds the limit 1e-06"));
+  CHECK_THAT(log.str(), Catch::Matchers::Contains("--max-overlap"));
+  REQUIRE(fs::exists(dir / "checkpoint.h5"));
+  // A loose one: the run finishes, and its record says the limit was changed.
+  RunOptions loose = tight;
+  loose.max_overlap = 0.9;
+  std::ostringstream log2;
+  const RunOutcome s3 = resume_run(dir.string(), loose, 1, make_scene_controller, log2);
+  REQUIRE(s3.exit_code == 0);
+  const std::string dump = [&] {
+    std::ostringstream cmd;
+    cmd << "h5dump -a /run_info/max_overlap_override " << (dir / "results.h5") << " 2>&1";
+    std::string out;
+    FILE* p = popen(cmd.str().c_str(), "r");
+    char buf[256];
+    while (p && fgets(buf, sizeof buf, p)) out += buf;
+    if (p) pclose(p);
+    return out;
+  }();
+  CHECK_THAT(dump, Catch::Matchers::Contains("0.9"));
+}
