@@ -311,11 +311,7 @@ void restore_state(const std::string& path, System& s) {
       if (wname != s.walls[w].name) throw std::runtime_error(path + ": wall " + std::to_string(w) + " is \"" + wname + "\" in the checkpoint, \"" + s.walls[w].name + "\" in the scene");
       set_wall(s.walls[w], h5::read_dataset(f, name + "/state"), labels, path, format);
     }
-    for (Wall& w : s.walls)  // where a shear cell's other ring now is
-      if (w.partner >= 0) {
-        w.partner_point = s.walls[w.partner].point;
-        w.partner_radius = s.walls[w.partner].radius;
-      }
+    update_wall_partners(s.walls);  // where a shear cell's other ring now is
     s.bonds_changed = true;  // the bond kernel's per-particle index is rebuilt from the restored bonds
   } catch (...) {
     H5Fclose(f);

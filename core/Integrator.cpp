@@ -96,11 +96,7 @@ void move_walls(System& s) {
     travel = std::max(travel, w.motion.travelled_since_rebuild);
   }
   s.wall_travel = travel;
-  for (Wall& w : s.walls)
-    if (w.partner >= 0) {
-      w.partner_point = s.walls[w.partner].point;
-      w.partner_radius = s.walls[w.partner].radius;
-    }
+  update_wall_partners(s.walls);
 }
 
 void advance_wall_stages(System& s) {

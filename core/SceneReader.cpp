@@ -442,9 +442,8 @@ void add_shear_cell(JsonObject& o, const Wall& proto, const std::vector<MotionSt
   const int first = int(s.walls.size());
   lower.partner = first + 3;  // the upper ring
   upper.partner = first + 1;  // the lower ring
-  lower.partner_point = upper.partner_point = c;
-  lower.partner_radius = upper.partner_radius = r;
   for (const Wall& w : {base, lower, lower_rim, upper, upper_rim, lid}) s.walls.push_back(w);
+  update_wall_partners(s.walls);
 }
 
 void read_walls(JsonObject& root, SceneSpec& s) {

@@ -95,6 +95,15 @@ struct Wall {
   }
 };
 
+// Brings each shear-cell ring's record of its partner ring (Wall::partner) up to date.
+inline void update_wall_partners(std::vector<Wall>& walls) {
+  for (Wall& w : walls)
+    if (w.partner >= 0) {
+      w.partner_point = walls[w.partner].point;
+      w.partner_radius = walls[w.partner].radius;
+    }
+}
+
 // Candidate particles near one wall (within r + skin at the last rebuild), sorted by particle,
 // with the contact history carried over rebuilds by a merge.
 struct WallContactList {
