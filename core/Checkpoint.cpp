@@ -52,7 +52,7 @@ std::vector<double> wall_numbers(const Wall& w) {
   auto put = [&](const Vec3& a) { v.insert(v.end(), {a.x, a.y, a.z}); };
   put(w.point); put(w.normal); v.insert(v.end(), {w.radius, w.axial_min, w.axial_max});
   put(w.initial_point); put(w.velocity); put(w.force);
-  v.insert(v.end(), {w.normal_force, double(w.contacts), w.power});
+  v.insert(v.end(), {w.normal_force, double(w.contacts), w.power, w.normal_stiffness});
   const WallMotion& m = w.motion;
   v.insert(v.end(), {double(m.current), m.stage_time});
   put(m.stage_start);
@@ -60,12 +60,13 @@ std::vector<double> wall_numbers(const Wall& w) {
   for (const MotionStage& st : m.stages) {
     v.insert(v.end(), {double(int(st.kind)), double(int(st.until)), double(st.axis)});
     put(st.velocity);
-    v.insert(v.end(), {st.speed, st.value, st.force, st.integral_time, st.integral});
+    v.insert(v.end(), {st.speed, st.value, st.force, st.integral_time, st.integral, st.gain});
   }
   return v;
 }
 
-// format 1 (before servo stages) has no servo force, integral time and integral per stage.
+// format 1 (before servo stages) has no servo force, integral time and integral per stage; format 2
+// (before stiffness-gain servos) no wall stiffness and no servo gain.
 void set_wall(Wall& w, const std::vector<double>& v, const std::vector<std::string>& labels, const std::string& file, int format) {
   std::size_t k = 0;
   auto get = [&]() {
@@ -76,6 +77,7 @@ void set_wall(Wall& w, const std::vector<double>& v, const std::vector<std::stri
   get3(w.point); get3(w.normal); w.radius = get(); w.axial_min = get(); w.axial_max = get();
   get3(w.initial_point); get3(w.velocity); get3(w.force);
   w.normal_force = get(); w.contacts = int(get()); w.power = get();
+  if (format >= 3) w.normal_stiffness = get();
   WallMotion& m = w.motion;
   m.current = int(get()); m.stage_time = get();
   get3(m.stage_start);
@@ -95,6 +97,7 @@ void set_wall(Wall& w, const std::vector<double>& v, const std::vector<std::stri
       st.integral_time = get();
       st.integral = get();
     }
+    if (format >= 3) st.gain = get();
     st.label = q < labels.size() ? labels[q] : "";
   }
 }
@@ -155,7 +158,7 @@ double parse_duration_seconds(const std::string& text) {
 void write_checkpoint(const std::string& path, const System& s, const Checkpoint& c) {
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   h5::write_file_atomically(path, [&](hid_t f) {
-    h5::write_attr(f, "format", "granupress checkpoint 2");
+    h5::write_attr(f, "format", "granupress checkpoint 3");
     h5::write_attr(f, "scene_json", c.scene_text);
     h5::write_attr(f, "scene_file", c.scene_file);
     h5::write_attr(f, "granupress_version", kVersion);
@@ -165,6 +168,7 @@ void write_checkpoint(const std::string& path, const System& s, const Checkpoint
     h5::write_attr(f, "step", double(s.step));
     h5::write_attr(f, "rebuilds", double(s.search.rebuilds));
     h5::write_attr(f, "bonds_broken", double(s.bonds_broken));
+    h5::write_attr(f, "particles_removed", double(s.particles_removed));
     h5::write_attr(f, "contacts_pp", double(s.contacts_pp));
     hid_t g = h5::create_group(f, "scalars");
     visit_scalars(s, [&](const char* name, double v) { h5::write_attr(g, name, v); });
@@ -215,9 +219,10 @@ void write_checkpoint(const std::string& path, const System& s, const Checkpoint
   });
 }
 
-// 2 for this version's checkpoints, 1 for those written before servo stages (read as well).
+// 3 for this version's checkpoints; 2 (before servo gains) and 1 (before servo stages) are read as well.
 int checkpoint_format(hid_t f, const std::string& path) {
   const std::string format = h5::read_attr(f, "format");
+  if (format == "granupress checkpoint 3") return 3;
   if (format == "granupress checkpoint 2") return 2;
   if (format == "granupress checkpoint 1") return 1;
   throw std::runtime_error(path + ": not a granupress checkpoint (attribute \"format\")");
@@ -284,6 +289,7 @@ void restore_state(const std::string& path, System& s) {
     s.step = long(attr_number(f, "step", path));
     s.search.rebuilds = long(attr_number(f, "rebuilds", path));
     s.bonds_broken = long(attr_number(f, "bonds_broken", path));
+    s.particles_removed = format >= 3 ? long(attr_number(f, "particles_removed", path)) : 0;
     s.contacts_pp = int(attr_number(f, "contacts_pp", path));
     hid_t g = H5Gopen2(f, "scalars", H5P_DEFAULT);
     if (g < 0) throw std::runtime_error(path + ": no /scalars");
@@ -297,10 +303,11 @@ void restore_state(const std::string& path, System& s) {
       a.resize(bytes.size() / sizeof(T));
       if (!bytes.empty()) std::memcpy(a.data(), bytes.data(), bytes.size());
     });
-    if (s.p.size() != n || s.bonds.size() != nb)
-      throw std::runtime_error(path + ": the checkpoint holds " + std::to_string(s.p.size()) + " particles and " +
-                               std::to_string(s.bonds.size()) + " bonds, the scene makes " + std::to_string(n) + " and " +
-                               std::to_string(nb));
+    // Particles the run took out (and their bonds) are not in the checkpoint.
+    if (s.p.size() + std::size_t(s.particles_removed) != n || (s.particles_removed == 0 && s.bonds.size() != nb))
+      throw std::runtime_error(path + ": the checkpoint holds " + std::to_string(s.p.size()) + " particles (" +
+                               std::to_string(s.particles_removed) + " removed) and " + std::to_string(s.bonds.size()) +
+                               " bonds, the scene makes " + std::to_string(n) + " and " + std::to_string(nb));
     for (std::size_t w = 0; w < nw; ++w) {
       const std::string name = "walls/" + std::to_string(w);
       if (!h5::exists(f, name + "/state")) throw std::runtime_error(path + ": no " + name + " (the scene has " + std::to_string(nw) + " walls)");

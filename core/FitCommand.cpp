@@ -290,12 +290,76 @@ int fit_one_yield_locus(const FitLawOptions& o, const Points& p, const std::stri
   return 0;
 }
 
+// Beverloo's law W = C rho_b sqrt(g) (D - k d)^n through silo discharge runs of several orifice
+// sizes D (Beverloo, Leniger & van de Velde 1961; Nedderman 1992, ch. 10), fitted two ways: the
+// exponent n with k fixed (a line of ln W on ln(D - k d)), and k and C with n fixed (W^(1/n) is a
+// line in D, whose root is k d).
+int fit_beverloo(const FitLawOptions& o, std::ostream& out) {
+  const std::string xc = o.x == "moisture" ? "orifice_m" : o.x;
+  const std::string yc = o.y == "green_density" ? "discharge_rate_kg_s" : o.y;
+  Points p, pd, pr;
+  try {
+    p = read_points(o.input, xc, yc);
+    pd = read_points(o.input, "mean_diameter_m", yc);
+    pr = read_points(o.input, "bulk_density_kg_m3", yc);
+  } catch (const std::invalid_argument& e) {
+    throw SceneError(std::string(e.what()) + "\n");
+  }
+  if (p.x.size() < 3 || pd.x.size() != p.x.size() || pr.x.size() != p.x.size())
+    throw SceneError(o.input + ": Beverloo's law needs at least 3 silo runs with a discharge rate, a mean diameter and a bulk density; found " +
+                     std::to_string(p.x.size()) + "\n");
+  double d = 0, rho = 0;
+  for (std::size_t k = 0; k < p.x.size(); ++k) { d += pd.x[k] / double(p.x.size()); rho += pr.x[k] / double(p.x.size()); }
+  constexpr double g = 9.81;
+  std::vector<double> lx, ly, w_root;
+  for (std::size_t k = 0; k < p.x.size(); ++k) {
+    const double open = p.x[k] - o.beverloo_k * d;
+    if (!(open > 0) || !(p.y[k] > 0))
+      throw SceneError(o.input + ": run with " + xc + " = " + fmt(p.x[k]) + ": D - k d = " + fmt(open) + " m and W = " + fmt(p.y[k]) +
+                       " kg/s must be positive (lower --beverloo-k or leave out the clogged runs)\n");
+    lx.push_back(std::log(open));
+    ly.push_back(std::log(p.y[k]));
+    w_root.push_back(std::pow(p.y[k], 1 / o.beverloo_n));
+  }
+  LineFit ln, lr;
+  try {
+    ln = fit_line(lx, ly);
+    lr = fit_line(p.x, w_root);
+  } catch (const std::invalid_argument& e) {
+    throw SceneError(o.input + ": " + e.what() + "\n");
+  }
+  const double c_n = std::exp(ln.c0) / (rho * std::sqrt(g));  // C when n is fitted (in units of the fitted n)
+  const double k_fit = -lr.c0 / lr.c1 / d;
+  const double c_k = std::pow(lr.c1, o.beverloo_n) / (rho * std::sqrt(g));
+  out << "fit      Beverloo W = C rho_b sqrt(g) (D - k d)^n on " << o.input << ", " << p.x.size() << " runs (" << yc << " against " << xc
+      << "); mean diameter d = " << fmt(d * 1e3) << " mm, bulk density " << fmt(rho) << " kg/m3\n";
+  if (p.skipped) out << "  " << p.skipped << " runs skipped (failed or without a rate)\n";
+  out << "  k = " << fmt(o.beverloo_k) << " fixed: exponent n = " << fmt(ln.c1) << " ± " << fmt(ln.se_c1, 3) << " (R² = " << fmt(ln.r2)
+      << "), C = " << fmt(c_n, 3) << "\n";
+  out << "  n = " << fmt(o.beverloo_n) << " fixed: k = " << fmt(k_fit, 3) << ", C = " << fmt(c_k, 3) << " (R² = " << fmt(lr.r2)
+      << "); Beverloo's spheres: C = 0.58, k = 1.5 (k from 1.3 to 2.9 in the literature)\n";
+  for (std::size_t k = 0; k < p.x.size(); ++k)
+    out << "  D " << fmt(p.x[k] * 1e3) << " mm (" << fmt(p.x[k] / d, 3) << " d)   W " << fmt(p.y[k], 4) << " kg/s\n";
+  json j = {{"source", o.input}, {"granupress_version", kVersion}, {"git_commit", kGitCommit}, {"kind", "beverloo_fit"},
+            {"x_name", xc}, {"y_name", yc}, {"mean_diameter_m", d}, {"bulk_density_kg_m3", rho}, {"g_m_s2", g},
+            {"k_fixed", o.beverloo_k}, {"exponent", ln.c1}, {"exponent_se", ln.se_c1}, {"c_with_exponent", c_n},
+            {"log_line", line_json(ln)}, {"n_fixed", o.beverloo_n}, {"k_fitted", k_fit}, {"c_with_k", c_k},
+            {"root_line", line_json(lr)}, {"x", p.x}, {"y", p.y}};
+  const std::string dir = out_folder(o);
+  const std::string path = dir + "/fit_beverloo.json";
+  write_text_file(path, j.dump(1) + "\n");
+  out << "  written " << path << "\n";
+  if (o.plot && run_plot_script(path, dir) != 0) out << "  note: the figure was not drawn (see the plot script's message)\n";
+  return 0;
+}
+
 }  // namespace
 
 int fit_law_command(const FitLawOptions& o, std::ostream& out) {
   if (o.law == "heckel" || o.law == "kawakita") return fit_compaction_law(o, out);
   if (o.law == "yield_locus") return fit_yield_locus(o, out);
-  if (o.law != "exponential") throw SceneError("--law " + o.law + ": allowed exponential, heckel, kawakita, yield_locus\n");
+  if (o.law == "beverloo") return fit_beverloo(o, out);
+  if (o.law != "exponential") throw SceneError("--law " + o.law + ": allowed exponential, heckel, kawakita, yield_locus, beverloo\n");
   if (!(o.level > 0 && o.level < 1)) throw SceneError("--level " + fmt(o.level) + ": allowed (0, 1), e.g. 0.9\n");
   if (!(o.scale > 0) || !std::isfinite(o.scale)) throw SceneError("--scale " + fmt(o.scale) + ": must be a positive number\n");
   Points p;

@@ -15,6 +15,8 @@ struct FitLawOptions {
   double p_min_Pa = -1, p_max_Pa = 0; // Heckel/Kawakita window; p_min < 0: 10 % of the peak stress; p_max <= 0: the peak
   std::string out_dir;                // fit_<y>.json and its PNG; "": the input's folder
   std::string group;                  // yield_locus: one locus per value of this column (e.g. moisture)
+  double beverloo_k = 1.5;            // beverloo: k of D - k d when the exponent is fitted
+  double beverloo_n = 2.5;            // beverloo: the exponent when k is fitted (1.5 for a slot in plane strain)
   bool plot = true;
 };
 

@@ -159,9 +159,9 @@ class ContactForceKernel final : public ForceKernel {
     const double dt = s.dt;
     const Vec3 vw = wall.velocity;
     const int wm = wall.material;
-    double fx = 0, fy = 0, fz = 0, fnsum = 0, power = 0;
+    double fx = 0, fy = 0, fz = 0, fnsum = 0, power = 0, ksum = 0;
     int contacts = 0;
-#pragma omp parallel for schedule(static) reduction(+ : fx, fy, fz, fnsum, power, contacts)
+#pragma omp parallel for schedule(static) reduction(+ : fx, fy, fz, fnsum, power, contacts, ksum)
     for (int c = 0; c < nc; ++c) {
       const int i = wl.particle[c];
       double dist;
@@ -187,11 +187,13 @@ class ContactForceKernel final : public ForceKernel {
       fx -= fp.x; fy -= fp.y; fz -= fp.z;
       fnsum += cf.fn;
       power += dot(fp, vw);
+      ksum += Elastic::kTangentOverSecant * cf.fn_el / ck.delta;
     }
     wall.force = {fx, fy, fz};
     wall.normal_force = fnsum;
     wall.contacts = contacts;
     wall.power = power;
+    wall.normal_stiffness = ksum;
   }
 
   double contact_energy(const System& s) const override {

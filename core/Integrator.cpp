@@ -75,9 +75,18 @@ void move_walls(System& s) {
       // Proportional-integral control on the normal force of the last force pass: full speed along
       // the normal (into the particles) when nothing touches, back out above the target; the
       // integral term carries a steady drift (a sample that dilates while sheared) without the
-      // lag a proportional servo needs for it.
+      // lag a proportional servo needs for it. With a gain, the proportional speed is the one at
+      // which the wall's contact springs (stiffness k, measured in the force pass) would remove
+      // that fraction of the error in one step, so the loop gain does not depend on the material;
+      // a fixed speed scale instead overshoots on stiff beds (a loop gain k v dt / F above 1).
       MotionStage& sv = w.motion.stages[w.motion.current];
-      const double err = std::clamp((sv.force - w.normal_force) / sv.force, -1.0, 1.0);
+      const double ferr = sv.force - w.normal_force;
+      double err;  // proportional speed / servo speed
+      if (sv.gain > 0)
+        err = w.normal_stiffness > 0 ? std::clamp(sv.gain * ferr / (w.normal_stiffness * s.dt * sv.speed), -1.0, 1.0)
+                                     : (ferr > 0 ? 1.0 : -1.0);
+      else
+        err = std::clamp(ferr / sv.force, -1.0, 1.0);
       if (sv.integral_time > 0) sv.integral = std::clamp(sv.integral + err * s.dt / sv.integral_time, -1.0, 1.0);
       w.velocity = sv.velocity + w.normal * (sv.speed * std::clamp(err + sv.integral, -1.0, 1.0));
       disp = w.velocity * s.dt;
@@ -128,9 +137,89 @@ void advance_wall_stages(System& s) {
 
 namespace {
 
-// Sorts the particles by the cell they lie in (cells of the neighbour grid, z slowest), and renumbers
-// pair and wall histories to match. A swapped pair flips the sign of its history (it is stored as
-// "i relative to j").
+// Erases the bonds with an end whose new number (inv) is -1 (a removed particle).
+void drop_bonds_of_removed(BondList& b, const std::vector<int>& inv) {
+  std::size_t kept = 0;
+  for (std::size_t k = 0; k < b.size(); ++k) {
+    if (inv[b.i[k]] < 0 || inv[b.j[k]] < 0) continue;
+    auto move = [&](auto& a) { a[kept] = a[k]; };
+    move(b.i); move(b.j); move(b.diameter); move(b.length0); move(b.material); move(b.normal); move(b.tangential);
+    move(b.torsion); move(b.bending); move(b.plastic_strain); move(b.broken); move(b.yielded);
+    ++kept;
+  }
+  auto cut = [&](auto& a) { a.resize(kept); };
+  cut(b.i); cut(b.j); cut(b.diameter); cut(b.length0); cut(b.material); cut(b.normal); cut(b.tangential);
+  cut(b.torsion); cut(b.bending); cut(b.plastic_strain); cut(b.broken); cut(b.yielded);
+}
+
+// Puts old particle order[k] into slot k (particles not in order are dropped, with their pairs,
+// bonds and wall contacts), and renumbers pair, bond and wall histories to match. A swapped pair
+// flips the sign of its history (it is stored as "i relative to j").
+void reorder_particles(System& s, const std::vector<int>& order) {
+  Particles& p = s.p;
+  const int n = int(p.size());
+  const int m = int(order.size());
+  std::vector<int> inv(n, -1);
+  for (int k = 0; k < m; ++k) inv[order[k]] = k;
+  p.permute(order);
+
+  // Pair histories in the new numbering, sorted by (first, second), as the merge in build() expects.
+  PairList& pl = s.pairs;
+  struct Entry { int a, b; ContactState st; };
+  std::vector<Entry> e;
+  e.reserve(pl.size());
+  for (std::size_t k = 0; k < pl.size(); ++k) {
+    const ContactState& c = pl.state[k];
+    if (norm2(c.xi) == 0 && norm2(c.mr) == 0) continue;  // nothing to carry over
+    int a = inv[pl.first[k]], b = inv[pl.second[k]];
+    if (a < 0 || b < 0) continue;  // a removed particle's
+    ContactState st = c;
+    if (a > b) { std::swap(a, b); st.xi = -st.xi; st.mr = -st.mr; }
+    e.push_back({a, b, st});
+  }
+  std::sort(e.begin(), e.end(), [](const Entry& u, const Entry& v) { return u.a < v.a || (u.a == v.a && u.b < v.b); });
+  pl.offset.assign(m + 1, 0);
+  pl.first.resize(e.size());
+  pl.second.resize(e.size());
+  pl.state.resize(e.size());
+  for (std::size_t k = 0; k < e.size(); ++k) {
+    pl.offset[e[k].a + 1]++;
+    pl.first[k] = e[k].a;
+    pl.second[k] = e[k].b;
+    pl.state[k] = e[k].st;
+  }
+  for (int i = 0; i < m; ++i) pl.offset[i + 1] += pl.offset[i];
+
+  // Bonds in the new numbering; a swapped bond flips its stored vectors (they belong to "i").
+  BondList& b = s.bonds;
+  if (m < n) drop_bonds_of_removed(b, inv);
+  for (std::size_t k = 0; k < b.size(); ++k) {
+    int a = inv[b.i[k]], c = inv[b.j[k]];
+    if (a > c) {
+      std::swap(a, c);
+      b.normal[k] = -b.normal[k];
+      b.tangential[k] = -b.tangential[k];
+      b.torsion[k] = -b.torsion[k];
+      b.bending[k] = -b.bending[k];
+    }
+    b.i[k] = a;
+    b.j[k] = c;
+  }
+  s.bonds_changed = true;
+
+  for (WallContactList& wl : s.wall_contacts) {
+    std::vector<std::pair<int, ContactState>> c;
+    c.reserve(wl.particle.size());
+    for (std::size_t q = 0; q < wl.particle.size(); ++q)
+      if (inv[wl.particle[q]] >= 0) c.push_back({inv[wl.particle[q]], wl.state[q]});
+    std::sort(c.begin(), c.end(), [](const auto& u, const auto& v) { return u.first < v.first; });
+    wl.particle.resize(c.size());
+    wl.state.resize(c.size());
+    for (std::size_t q = 0; q < c.size(); ++q) { wl.particle[q] = c[q].first; wl.state[q] = c[q].second; }
+  }
+}
+
+// Sorts the particles by the cell they lie in (cells of the neighbour grid, z slowest).
 void sort_particles(System& s) {
   Particles& p = s.p;
   const int n = int(p.size());
@@ -152,61 +241,34 @@ void sort_particles(System& s) {
   bool identity = true;
   for (int i = 0; i < n && identity; ++i) identity = order[i] == i;
   if (identity) return;
-  std::vector<int> inv(n);
-  for (int k = 0; k < n; ++k) inv[order[k]] = k;
-  p.permute(order);
-
-  // Pair histories in the new numbering, sorted by (first, second), as the merge in build() expects.
-  PairList& pl = s.pairs;
-  struct Entry { int a, b; ContactState st; };
-  std::vector<Entry> e;
-  e.reserve(pl.size());
-  for (std::size_t k = 0; k < pl.size(); ++k) {
-    const ContactState& c = pl.state[k];
-    if (norm2(c.xi) == 0 && norm2(c.mr) == 0) continue;  // nothing to carry over
-    int a = inv[pl.first[k]], b = inv[pl.second[k]];
-    ContactState st = c;
-    if (a > b) { std::swap(a, b); st.xi = -st.xi; st.mr = -st.mr; }
-    e.push_back({a, b, st});
-  }
-  std::sort(e.begin(), e.end(), [](const Entry& u, const Entry& v) { return u.a < v.a || (u.a == v.a && u.b < v.b); });
-  pl.offset.assign(n + 1, 0);
-  pl.first.resize(e.size());
-  pl.second.resize(e.size());
-  pl.state.resize(e.size());
-  for (std::size_t k = 0; k < e.size(); ++k) {
-    pl.offset[e[k].a + 1]++;
-    pl.first[k] = e[k].a;
-    pl.second[k] = e[k].b;
-    pl.state[k] = e[k].st;
-  }
-  for (int i = 0; i < n; ++i) pl.offset[i + 1] += pl.offset[i];
-
-  // Bonds in the new numbering; a swapped bond flips its stored vectors (they belong to "i").
-  BondList& b = s.bonds;
-  for (std::size_t k = 0; k < b.size(); ++k) {
-    int a = inv[b.i[k]], c = inv[b.j[k]];
-    if (a > c) {
-      std::swap(a, c);
-      b.normal[k] = -b.normal[k];
-      b.tangential[k] = -b.tangential[k];
-      b.torsion[k] = -b.torsion[k];
-      b.bending[k] = -b.bending[k];
-    }
-    b.i[k] = a;
-    b.j[k] = c;
-  }
-  s.bonds_changed = true;
-
-  for (WallContactList& wl : s.wall_contacts) {
-    std::vector<std::pair<int, ContactState>> c(wl.particle.size());
-    for (std::size_t q = 0; q < c.size(); ++q) c[q] = {inv[wl.particle[q]], wl.state[q]};
-    std::sort(c.begin(), c.end(), [](const auto& u, const auto& v) { return u.first < v.first; });
-    for (std::size_t q = 0; q < c.size(); ++q) { wl.particle[q] = c[q].first; wl.state[q] = c[q].second; }
-  }
+  reorder_particles(s, order);
 }
 
 }  // namespace
+
+long remove_particles(System& s, const std::vector<char>& gone) {
+  std::vector<int> order;
+  order.reserve(s.p.size());
+  for (int i = 0; i < int(s.p.size()); ++i)
+    if (!gone[i]) order.push_back(i);
+  const long removed = long(s.p.size()) - long(order.size());
+  if (removed == 0) return 0;
+  reorder_particles(s, order);
+  s.particles_removed += removed;
+  rebuild_neighbors(s);
+  return removed;
+}
+
+void constrain_to_plane(System& s) {
+  Particles& p = s.p;
+  const int n = int(p.size());
+#pragma omp parallel for schedule(static)
+  for (int i = 0; i < n; ++i) {
+    p.f[i].y = 0;
+    p.t[i].x = 0;
+    p.t[i].z = 0;
+  }
+}
 
 void rebuild_neighbors(System& s) {
   if (s.sort_particles) sort_particles(s);
@@ -242,6 +304,7 @@ void step(System& s, ForceKernel& kernel, BondKernel* bonds) {
   if (std::sqrt(maxd2) + s.wall_travel > half) rebuild_neighbors(s);
   kernel.compute(s);
   if (bonds) bonds->compute(s);
+  if (s.planar) constrain_to_plane(s);
   kick(s);
   s.time += s.dt;
   s.step++;

@@ -21,6 +21,13 @@ void advance_wall_stages(System& s);
 // Rebuilds particle-particle and particle-wall candidate lists (history carried over).
 void rebuild_neighbors(System& s);
 
+// Takes the particles with gone[i] != 0 out of the run (with their pairs, bonds and wall contacts)
+// and rebuilds the lists; returns how many went. System::particles_removed counts them all.
+long remove_particles(System& s, const std::vector<char>& gone);
+
+// Plane strain: drops the forces along y and the torques about x and z (System::planar).
+void constrain_to_plane(System& s);
+
 // One full step: kick-drift, wall motion, rebuild if needed, contact and bond forces, kick, stage updates.
 void step(System& s, ForceKernel& kernel, BondKernel* bonds = nullptr);
 

@@ -44,10 +44,11 @@ struct Particles {
     id.push_back(int(id.size()));
   }
 
-  // Reorders storage: new slot k holds old particle order[k].
+  // Reorders storage: new slot k holds old particle order[k]; particles not in order are dropped.
   void permute(const std::vector<int>& order) {
     auto apply = [&](auto& a) {
       auto old = a;
+      a.resize(order.size());
       for (std::size_t k = 0; k < order.size(); ++k) a[k] = old[order[k]];
     };
     apply(x); apply(v); apply(w); apply(f); apply(t);

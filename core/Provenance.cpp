@@ -87,12 +87,22 @@ std::string settings_used_json(const SceneSpec& spec, const BuiltScene& b, int t
     j["direct_shear"] = {{"normal_stress_Pa", d.normal_stress}, {"consolidation_stress_Pa", d.consolidation_stress},
                          {"shear_speed_m_s", d.shear_speed}, {"preshear_displacement_m", d.preshear_displacement},
                          {"servo_max_speed_m_s", d.servo_speed}, {"servo_integral_time_s", d.servo_integral_time},
-                         {"servo_tolerance", d.servo_tolerance}, {"servo_hold_s", d.hold_time}, {"servo_max_wait_s", d.max_hold_time},
+                         {"servo_tolerance", d.servo_tolerance}, {"servo_gain", d.servo_gain}, {"servo_hold_s", d.hold_time}, {"servo_max_wait_s", d.max_hold_time},
                          {"reading_displacement_fraction", d.reading_fraction}, {"reading_window_fraction", d.reading_window_fraction},
                          {"max_displacement_fraction", d.max_displacement_fraction}, {"settle_max_time_s", d.settle.max_time},
                          {"settle_min_time_s", d.settle.min_time}, {"settle_speed_m_s", d.settle.speed},
                          {"settle_gravity_factor", d.settle.gravity_factor}};
   }
+  if (spec.silo) {
+    const SiloDischargeSpec& c = *spec.silo;
+    j["silo_discharge"] = {{"orifice_plug", c.plug}, {"outlet_m", {c.outlet.x, c.outlet.y, c.outlet.z}}, {"orifice_m", c.orifice},
+                           {"removal_depth_m", c.removal_depth}, {"max_time_s", c.max_time}, {"stop_fraction", c.stop_fraction},
+                           {"no_flow_time_s", c.no_flow_time}, {"flow_pattern_height_m", c.flow_pattern_height},
+                           {"band_width_m", c.band_width}, {"slot_length_m", c.slot_length},
+                           {"settle_max_time_s", c.settle.max_time}, {"settle_min_time_s", c.settle.min_time},
+                           {"settle_speed_m_s", c.settle.speed}, {"settle_gravity_factor", c.settle.gravity_factor}};
+  }
+  j["plane_strain"] = spec.plane_strain;
   if (spec.type == "generic") j["stop_time_s"] = spec.stop_time;
   return j.dump(1);
 }

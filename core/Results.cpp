@@ -1,5 +1,6 @@
 #include "core/Results.hpp"
 
+#include <algorithm>
 #include <ctime>
 #include <filesystem>
 #include <fstream>
@@ -95,9 +96,12 @@ void Results::snapshot(double time, const Particles& p, const std::string& label
   info.label = label;
   h5::write_file_atomically(dir_ + "/snapshots/" + std::to_string(info.index) + ".h5", [&](hid_t g) {
     const std::size_t n = p.size();
-    // Written in the order particles were created (storage is sorted in space during a run).
-    std::vector<std::size_t> slot(n);
-    for (std::size_t k = 0; k < n; ++k) slot[p.id[k]] = k;
+    // Written in the order particles were created (storage is sorted in space during a run); ids
+    // have gaps once particles left the run (a silo's discharge), so rows are ranks of the ids.
+    std::vector<std::size_t> slot(n), row(n);
+    for (std::size_t k = 0; k < n; ++k) slot[k] = k;
+    std::sort(slot.begin(), slot.end(), [&](std::size_t a, std::size_t b) { return p.id[a] < p.id[b]; });
+    for (std::size_t q = 0; q < n; ++q) row[slot[q]] = q;
     std::vector<double> vec(3 * n), sca(n);
     auto put3 = [&](const std::vector<Vec3>& a, const char* name) {
       for (std::size_t q = 0; q < n; ++q) { vec[3 * q] = a[slot[q]].x; vec[3 * q + 1] = a[slot[q]].y; vec[3 * q + 2] = a[slot[q]].z; }
@@ -110,10 +114,12 @@ void Results::snapshot(double time, const Particles& p, const std::string& label
     write_dataset(g, "radius_m", sca.data(), n, 1);
     for (std::size_t q = 0; q < n; ++q) sca[q] = p.material[slot[q]];
     write_dataset(g, "material", sca.data(), n, 1);
+    for (std::size_t q = 0; q < n; ++q) sca[q] = p.id[slot[q]];
+    write_dataset(g, "id", sca.data(), n, 1);
     if (bonds && bonds->size() > 0) {
       std::vector<int> ends;
       for (std::size_t q = 0; q < bonds->size(); ++q)
-        if (!bonds->broken[q]) { ends.push_back(p.id[bonds->i[q]]); ends.push_back(p.id[bonds->j[q]]); }
+        if (!bonds->broken[q]) { ends.push_back(int(row[bonds->i[q]])); ends.push_back(int(row[bonds->j[q]])); }
       info.nbonds = ends.size() / 2;
       write_dataset(g, "bonds", ends.data(), info.nbonds, 2);
     }

@@ -74,6 +74,7 @@ class StateReader {
     if (k_ >= v_.size()) throw std::runtime_error("checkpoint: the scene state is shorter than this scene type writes");
     return v_[k_++];
   }
+  bool left() const { return k_ < v_.size(); }
  private:
   const std::vector<double>& v_;
   std::size_t k_ = 0;

@@ -450,7 +450,7 @@ void read_walls(JsonObject& root, SceneSpec& s) {
   for (JsonObject& o : root.objects("walls", false)) {
     Wall w;
     w.name = o.string("name");
-    const std::string type = o.string("type", {"plane", "disc", "cylinder", "box", "shear_cell"});
+    const std::string type = o.string("type", {"plane", "disc", "rectangle", "cylinder", "box", "shear_cell"});
     w.material = material_index(s.materials, o.string("material"), o, "material");
     std::vector<MotionStage> stages;
     for (JsonObject& m : o.objects("motion", false)) stages.push_back(read_stage(m));
@@ -480,7 +480,22 @@ void read_walls(JsonObject& root, SceneSpec& s) {
     if (type == "plane" || type == "disc") {
       w.type = type == "plane" ? Wall::Type::Plane : Wall::Type::Disc;
       w.normal = o.vec3("normal", std::nullopt, true);
-      if (type == "disc") w.radius = o.number("radius_m", 0, kInf, std::nullopt, true, "m");
+      if (type == "disc") {
+        w.radius = o.number("radius_m", 0, kInf, std::nullopt, true, "m");
+        // An annulus (a silo's flat bottom round its orifice): the inner edge is touched as well.
+        w.inner_radius = o.number("inner_radius_m", 0, w.radius, 0.0, false, "m");
+        w.inner_edge = w.inner_radius > 0;
+      }
+    } else if (type == "rectangle") {
+      w.type = Wall::Type::Rectangle;
+      w.normal = o.vec3("normal", std::nullopt, true);
+      const Vec3 e = o.vec3("edge_axis", std::nullopt, true);
+      w.edge_axis = e - w.normal * dot(e, w.normal);
+      if (norm(w.edge_axis) < 1e-6) o.diag().error(o.path() + "/edge_axis", "must not be parallel to the normal");
+      else w.edge_axis = w.edge_axis / norm(w.edge_axis);
+      w.side_axis = cross(w.normal, w.edge_axis);
+      w.radius = o.number("half_length_m", 0, kInf, std::nullopt, true, "m");
+      w.half_width = o.number("half_width_m", 0, kInf, std::nullopt, true, "m");
     } else {
       w.type = Wall::Type::Cylinder;
       w.normal = o.vec3("axis", std::nullopt, true);
@@ -601,6 +616,23 @@ ConfinedCompressionSpec read_confined(JsonObject& o, const SceneSpec& s) {
   return c;
 }
 
+SiloDischargeSpec read_silo(JsonObject& o, const SceneSpec& s) {
+  SiloDischargeSpec c;
+  c.plug = o.string("orifice_plug", wall_names(s));
+  read_settle(o, c.settle, true);
+  c.outlet = o.vec3("outlet_m");
+  c.orifice = o.number("orifice_m", 0, kInf, std::nullopt, true, "m");
+  c.removal_depth = o.number("removal_depth_m", 0, kInf, 0.0, false, "m");
+  c.max_time = o.number("max_time_s", 0, kInf, c.max_time, true, "s");
+  c.stop_fraction = o.number("stop_fraction", 0, 1, c.stop_fraction, true);
+  c.no_flow_time = o.number("no_flow_time_s", 0, kInf, c.no_flow_time, true, "s");
+  c.flow_pattern_height = o.number("flow_pattern_height_m", 0, kInf, -1.0, false, "m");
+  c.band_width = o.number("band_width_m", 0, kInf, 0.0, false, "m");
+  c.slot_length = o.number("slot_length_m", 0, kInf, 0.0, false, "m");
+  o.finish();
+  return c;
+}
+
 DirectShearSpec read_direct_shear(JsonObject& o, const SceneSpec& s) {
   DirectShearSpec c;
   c.cell = o.string("cell_wall");
@@ -614,6 +646,7 @@ DirectShearSpec read_direct_shear(JsonObject& o, const SceneSpec& s) {
     c.servo_speed = sv->number("max_speed_m_s", 0, 1e3, c.servo_speed, true, "m/s");
     c.servo_integral_time = sv->has("integral_time_s") ? sv->number("integral_time_s", 0, kInf, 0.0, false, "s") : -1.0;
     c.servo_tolerance = sv->number("tolerance", 0, 0.5, c.servo_tolerance, true);
+    c.servo_gain = sv->number("gain", 0, 1, c.servo_gain, false);
     c.hold_time = sv->number("hold_s", 0, kInf, c.hold_time, false, "s");
     c.max_hold_time = sv->number("max_wait_s", c.hold_time, kInf, std::max(c.max_hold_time, c.hold_time), true, "s");
     sv->finish();
@@ -676,7 +709,7 @@ SceneSpec read_scene_text(const std::string& text, const std::string& name) {
   s.text = text;
   JsonObject root(&j, "", &d);
   d.throw_if_any();
-  s.type = root.string("scene", {"die_pressing", "crush", "confined_compression", "direct_shear", "generic"});
+  s.type = root.string("scene", {"die_pressing", "crush", "confined_compression", "direct_shear", "silo_discharge", "generic"});
   s.description = root.string("description", {}, "");
   read_moisture(root, s);
   read_materials(root, s);
@@ -688,8 +721,11 @@ SceneSpec read_scene_text(const std::string& text, const std::string& name) {
   }
   read_interactions(root, s);
   s.gravity = root.vec3("gravity_m_s2", Vec3{0, 0, -9.81});
+  s.plane_strain = root.boolean("plane_strain", false);
+  if (s.plane_strain && s.gravity.y != 0) d.error("/gravity_m_s2", "plane strain: gravity must lie in the x-z plane (y component 0)");
   read_walls(root, s);
   read_particles(root, s);
+  for (auto& ins : s.insertions) ins.planar = s.plane_strain;
   read_bonds(root, s);
   // Every material pair that can meet needs an interaction.
   const int nm = int(s.materials.size());
@@ -753,6 +789,9 @@ SceneSpec read_scene_text(const std::string& text, const std::string& name) {
   }
   if (s.type == "direct_shear") {
     if (auto c = root.object("direct_shear", true)) s.direct_shear = read_direct_shear(*c, s);
+  }
+  if (s.type == "silo_discharge") {
+    if (auto c = root.object("silo_discharge", true)) s.silo = read_silo(*c, s);
   }
   if (s.type == "die_pressing") {
     if (auto dp = root.object("die_pressing", true)) s.die_pressing = read_die_pressing(*dp, s);

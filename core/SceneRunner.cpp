@@ -241,6 +241,17 @@ BuiltScene build_scene(const SceneSpec& spec, std::unique_ptr<SceneController> c
     d.error("/particles", e.what());
     d.throw_if_any();
   }
+  if (spec.plane_strain) {
+    // Discs in one x-z plane: inserted particles are; granules and particle files must be too.
+    s.planar = true;
+    for (std::size_t i = 0; i < s.p.size(); ++i)
+      if (std::abs(s.p.x[i].y - s.p.x[0].y) > 1e-9 * std::max(s.p.r[i], 1e-300)) {
+        d.error("/plane_strain", "particle " + std::to_string(s.p.id[i]) + " lies off the plane y = " + std::to_string(s.p.x[0].y) +
+                                     " m of the first particle: plane strain needs every centre in one x-z plane");
+        d.throw_if_any();
+      }
+    for (std::size_t i = 0; i < s.p.size(); ++i) { s.p.v[i].y = 0; s.p.w[i].x = 0; s.p.w[i].z = 0; }
+  }
   s.bond_materials = spec.bond_materials;
   s.p.shrink_to_fit();  // paper scale: 2.4 million bonds grown one by one leave ~100 B/bond unused
   s.bonds.shrink_to_fit();
@@ -379,6 +390,7 @@ RunOutcome run_scene(const SceneSpec& spec, BuiltScene& b, const RunOptions& opt
     rebuild_neighbors(s);
     k.compute(s);
     if (bk) bk->compute(s);
+    if (s.planar) constrain_to_plane(s);
     res_ptr = std::make_unique<Results>(opt.out_dir, c.columns(), prov);
     c.row(s, row);
     res_ptr->add_row(row);

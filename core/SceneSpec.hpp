@@ -67,6 +67,7 @@ struct DirectShearSpec {
   double servo_speed = 0.01;         // the lid's largest servo speed [m/s]
   double servo_integral_time = -1;   // the servo's integral time [s] (< 0: 5 % of the shear test's duration)
   double servo_tolerance = 0.02;     // the lid stress is held when within this fraction of the target
+  double servo_gain = 0.1;           // fraction of the force error the lid's contact springs remove per step (0: fixed speed scale)
   double hold_time = 0.01;           // ... for this long [s] (consolidation, and the change of stress)
   double max_hold_time = 0.5;        // longest wait for the servo to hold [s]
   double shear_speed = 0.01;         // [m/s]
@@ -124,6 +125,20 @@ struct MoistureParameter {
   std::string path;   // JSON path, for messages and the record
 };
 
+struct SiloDischargeSpec {
+  std::string plug;                 // the wall that closes the orifice until the silo has settled
+  SettleSpec settle;
+  Vec3 outlet;                      // centre of the orifice (its z: the outlet plane) [m]
+  double orifice = 0;               // diameter (3D) or slot width (plane strain) [m]
+  double removal_depth = 0;         // grains this far below the outlet leave the run [m] (0: 3 largest diameters)
+  double max_time = 10;             // of discharge [s]
+  double stop_fraction = 0.99;      // stop when this fraction of the grains has left
+  double no_flow_time = 0.5;        // or when none has left for this long [s]
+  double flow_pattern_height = -1;  // band height above the outlet [m] (< 0: half the settled fill)
+  double band_width = 0;            // of the band and of the wall and centre strips [m] (0: 2 largest diameters)
+  double slot_length = 0;           // plane strain: the slot's length for Beverloo's rate per length [m] (0: a diameter)
+};
+
 struct SceneSpec {
   std::string file;        // where it came from
   std::string text;        // the scene file as given (provenance)
@@ -140,6 +155,8 @@ struct SceneSpec {
   std::string contact_model = "hertz_mindlin", rolling_model = "none";
   bool clip_attractive = false;
   Vec3 gravity{0, 0, -9.81};
+  // Plane strain (the 2D papers' discs): particles move in the x-z plane and turn about y only.
+  bool plane_strain = false;
 
   // Particles: generated, or read from a CSV file.
   std::vector<InsertionSpec> insertions;
@@ -181,6 +198,7 @@ struct SceneSpec {
   std::optional<CrushSpec> crush;
   std::optional<ConfinedCompressionSpec> confined;
   std::optional<DirectShearSpec> direct_shear;
+  std::optional<SiloDischargeSpec> silo;
 };
 
 // Reads and validates a scene file. Throws SceneError listing every problem.

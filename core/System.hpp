@@ -36,6 +36,10 @@ struct System {
   // Sort particles in space (cell order) at each neighbour rebuild, so that neighbours are near in
   // memory. Scenes switch it on; tests that follow particles by index leave it off.
   bool sort_particles = false;
+  // Plane strain: forces along y and torques about x and z are dropped (constrain_to_plane), so the
+  // particles stay in their x-z plane and behave as discs.
+  bool planar = false;
+  long particles_removed = 0;  // taken out of the run (a silo's discharge), see remove_particles
 
   // Mass balance of the bed, set up once (outputs: green density wet and dry, porosity).
   double solid_mass = 0;    // dry solid [kg]

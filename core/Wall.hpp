@@ -1,6 +1,6 @@
-// Wall: rigid geometric primitives particles collide with (plane, finite disc or annulus, inner
-// surface of a cylinder; an axis-aligned box is read as six planes, a shear cell as its rings, rims,
-// base and lid). Walls have infinite mass and move with a
+// Wall: rigid geometric primitives particles collide with (plane, finite disc or annulus, rectangular
+// plate, inner surface of a cylinder; an axis-aligned box is read as six planes, a shear cell as its
+// rings, rims, base and lid). Walls have infinite mass and move with a
 // prescribed velocity (core/WallMotion.hpp). No material physics here.
 #pragma once
 #include <limits>
@@ -14,7 +14,7 @@
 namespace gp {
 
 struct Wall {
-  enum class Type { Plane, Disc, Cylinder };
+  enum class Type { Plane, Disc, Cylinder, Rectangle };
   std::string name;
   Type type = Type::Plane;
   Vec3 point;        // a point of the plane / disc centre / a point on the cylinder axis [m]
@@ -23,6 +23,12 @@ struct Wall {
   // Disc: inner radius of an annulus (0: a full disc). An annulus is a thin plate (a ring's rim): a
   // particle whose centre has passed its plane is on the other side and no longer touches it.
   double inner_radius = 0;
+  // Disc: the annulus's inner edge is a circle particles touch (a silo's orifice), not only its face.
+  bool inner_edge = false;
+  // Rectangle: a plate centred on point, half-length `radius` along edge_axis and half_width along
+  // side_axis = normal x edge_axis; its face is touched from the front, its edges from any side.
+  Vec3 edge_axis, side_axis;
+  double half_width = 0;
   // Cylinder: a ring of a shear cell. A particle whose centre lies outside the radius is beyond the
   // ring (it came there over a rim of the other ring) and does not touch its inner surface.
   bool open_outside = false;
@@ -41,11 +47,13 @@ struct Wall {
   Vec3 velocity;       // current velocity, set by the motion stage [m/s]
 
   // Recorded each step: force the particles exert on the wall, the sum of normal force magnitudes,
-  // the number of contacts, and the power the wall puts into the particles.
+  // the number of contacts, the power the wall puts into the particles, and the sum of the
+  // contacts' normal tangent stiffness dFn/d(delta) (what a servo wall needs for its gain).
   Vec3 force;
   double normal_force = 0;
   int contacts = 0;
   double power = 0;
+  double normal_stiffness = 0;  // [N/m]
 
   // Distance from a particle centre x to the wall surface along the contact normal, and the unit
   // normal n pointing from the particle to the wall. Returns false when x cannot touch this wall.
@@ -63,8 +71,33 @@ struct Wall {
         const double rho2 = norm2(inplane);
         if (rho2 > radius * radius) return false;
         n = -normal;
-        if (inner_radius > 0) return rho2 >= inner_radius * inner_radius && dist > 0;
+        if (inner_radius > 0) {
+          if (rho2 >= inner_radius * inner_radius) return dist > 0;
+          if (!inner_edge || rho2 == 0) return false;
+          // Over the hole: the nearest point of the inner edge circle.
+          const Vec3 to_edge = point + inplane * (inner_radius / std::sqrt(rho2)) - x;
+          dist = norm(to_edge);
+          if (dist == 0) return false;
+          n = to_edge / dist;
+          return true;
+        }
         return dist > -radius;  // particles far behind the disc do not see it
+      }
+      case Type::Rectangle: {
+        const Vec3 rel = x - point;
+        const double su = dot(rel, edge_axis), sv = dot(rel, side_axis);
+        const double cu = su < -radius ? -radius : (su > radius ? radius : su);
+        const double cv = sv < -half_width ? -half_width : (sv > half_width ? half_width : sv);
+        if (cu == su && cv == sv) {  // over the face
+          dist = dot(rel, normal);
+          n = -normal;
+          return dist > 0;
+        }
+        const Vec3 to_edge = point + edge_axis * cu + side_axis * cv - x;  // nearest point of the rim
+        dist = norm(to_edge);
+        if (dist == 0) return false;
+        n = to_edge / dist;
+        return true;
       }
       case Type::Cylinder: {
         const Vec3 rel = x - point;

@@ -20,7 +20,10 @@ struct MotionStage {
   double speed = 0;       // MoveBack: [m/s]; Servo: the largest servo speed [m/s]
   double force = 0;       // Servo: the normal force to hold [N]
   double integral_time = 0;  // Servo: integral action's time [s] (0: proportional only)
-  double integral = 0;       // Servo: the integral of the relative force error / integral_time (state)
+  double integral = 0;       // Servo: the integral of the proportional speed / (integral_time speed) (state)
+  // Servo: the fraction of the force error the wall's own contact springs would remove in one step
+  // (speed = gain (F_target - F) / (k_wall dt), PFC's servo); 0: speed = speed (F_target - F) / F_target.
+  double gain = 0;
   Until until = Until::Forever;
   double value = 0;       // seconds, newtons, metres
   int axis = 2;           // Coordinate: 0 x, 1 y, 2 z

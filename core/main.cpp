@@ -106,9 +106,11 @@ int main(int argc, char** argv) {
                                "moisture_percent")->capture_default_str();
   fit->add_option("--y", fo.y, "y column; 'green_density' means green_density_wet_at_25MPa_kg_m3, 'porosity' porosity_at_25MPa")
       ->capture_default_str();
-  fit->add_option("--law", fo.law, "exponential, heckel, kawakita, or yield_locus (a direct shear sweep: tau = C + sigma tan phi; "
-                                   "x and y default to normal_stress_Pa and shear_stress_at_reading_Pa)")
-      ->check(CLI::IsMember({"exponential", "heckel", "kawakita", "yield_locus"}))
+  fit->add_option("--law", fo.law, "exponential, heckel, kawakita, yield_locus (a direct shear sweep: tau = C + sigma tan phi; "
+                                   "x and y default to normal_stress_Pa and shear_stress_at_reading_Pa), or beverloo (a silo sweep "
+                                   "over orifice sizes: W = C rho_b sqrt(g) (D - k d)^n; x and y default to orifice_m and "
+                                   "discharge_rate_kg_s)")
+      ->check(CLI::IsMember({"exponential", "heckel", "kawakita", "yield_locus", "beverloo"}))
       ->capture_default_str();
   fit->add_option("--level", fo.level, "Level of the prediction bounds")->check(CLI::Range(0.5, 0.9999))->capture_default_str();
   fit->add_option("--scale", fo.scale, "Multiply y by this first (0.001: kg/m³ to g/cm³; 100: fraction to %)")->capture_default_str();
@@ -117,6 +119,10 @@ int main(int argc, char** argv) {
   fit->add_option("--out", fo.out_dir, "Folder for fit_<y>.json and the PNG (default: the input's folder)");
   fit->add_option("--group", fo.group, "yield_locus: one locus per value of this column (e.g. moisture), "
                                        "written as fit_yield_locus_<value>.json");
+  fit->add_option("--beverloo-k", fo.beverloo_k, "beverloo: k of D - k d when the exponent is fitted")->check(CLI::Range(0.0, 10.0))
+      ->capture_default_str();
+  fit->add_option("--beverloo-n", fo.beverloo_n, "beverloo: the exponent when k is fitted (2.5 for a circular orifice, 1.5 for a slot)")
+      ->check(CLI::Range(0.5, 5.0))->capture_default_str();
   bool no_plot = false;
   fit->add_flag("--no-plot", no_plot, "Do not draw the PNG");
 

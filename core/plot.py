@@ -20,7 +20,7 @@ The kind of FILE is decided by its content:
                  <stem>_table.png               every other numeric table column against the parameter
                  Runs with a nonzero exit_code are left out (a note says which).
 
-  fit JSON      from `granupress fit-law` ("kind": exponential_fit, heckel_fit, kawakita_fit, yield_locus_fit) or
+  fit JSON      from `granupress fit-law` ("kind": exponential_fit, heckel_fit, kawakita_fit, yield_locus_fit, beverloo_fit) or
                 `granupress calibrate` ("kind": calibration):
                 <stem>.png                     points, fitted law, prediction bounds (and the paper's law when
                                                given), like the paper's Fig. 7; Heckel/Kawakita lines; for a
@@ -206,6 +206,10 @@ def finite_number(v):
     return isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
 
 
+def number_or_none(v):
+    return float(v) if finite_number(v) else None
+
+
 # ---------------------------------------------------------------------------------------------
 # Figures
 
@@ -249,6 +253,17 @@ def compact_ticks(ax):
 
 
 PHASES = ["settle", "press", "hold", "withdraw", "done"]  # DiePressingScene::Phase
+# The other scene types' phases (their Phase enums), told apart by a column only they write.
+PHASES_BY_COLUMN = [("discharged_mass_kg", ["settle", "discharge", "done"]),  # SiloDischargeScene
+                    ("shear_displacement_m", ["settle", "consolidate", "preshear", "change stress", "shear", "done"]),
+                    ("lid_position_m", ["settle", "load", "unload", "done"])]  # ConfinedCompressionScene
+
+
+def phase_names(cols):
+    for col, names in PHASES_BY_COLUMN:
+        if col in cols:
+            return names
+    return PHASES
 SERIES_FIRST = ["phase", "strain", "stress_Pa", "punch_force_N", "punch_position_m", "displacement_m", "force_N",
                 "top_force_N", "bottom_force_N", "green_density_wet_kg_m3", "green_density_dry_kg_m3", "porosity",
                 "bonds_intact", "bonds_broken", "bonds_yielded", "coordination", "contacts", "wall_contacts",
@@ -398,6 +413,11 @@ def plot_results(path, f, out, stem):
             ax.legend()
         save(fig, os.path.join(out, f"{stem}_force_displacement.png"), written)
 
+    # Silo discharge: discharged mass against time, and the velocity field at a quarter and at half
+    # of the discharge (from the run's snapshots, when it wrote them).
+    if "discharged_mass_kg" in cols and "time_s" in cols:
+        plot_silo(path, cols, summary, title, out, stem, written)
+
     # Every column against time.
     others = sorted((c for c in cols if c != "time_s"), key=series_order)
     if others:
@@ -413,8 +433,9 @@ def plot_results(path, f, out, stem):
                 y, u = scaled(cols[c], unit)
             ax.plot(t, y, lw=1.1, color="tab:blue")
             if c == "phase":
-                present = sorted({int(v) for v in y[np.isfinite(y)] if 0 <= v < len(PHASES)})
-                ax.set_yticks(present, [PHASES[i] for i in present])
+                names = phase_names(cols)
+                present = sorted({int(v) for v in y[np.isfinite(y)] if 0 <= v < len(names)})
+                ax.set_yticks(present, [names[i] for i in present])
             else:
                 compact_ticks(ax)
             ax.tick_params(labelsize=8)
@@ -430,6 +451,69 @@ def plot_results(path, f, out, stem):
         fig.tight_layout()
         save(fig, os.path.join(out, f"{stem}_series.png"), written)
     return written
+
+
+def silo_snapshots(run_dir):
+    """(time, positions, velocities) of the run's snapshots, in time order."""
+    snaps = []
+    folder = os.path.join(run_dir, "snapshots")
+    if not os.path.isdir(folder):
+        return snaps
+    for name in os.listdir(folder):
+        if not re.fullmatch(r"\d+\.h5", name):
+            continue
+        with h5py.File(os.path.join(folder, name), "r") as g:
+            if "position_m" in g and "velocity_m_s" in g:
+                snaps.append((float(g.attrs.get("time_s", np.nan)), g["position_m"][()], g["velocity_m_s"][()]))
+    return sorted(snaps, key=lambda s: s[0])
+
+
+def plot_silo(path, cols, summary, title, out, stem, written):
+    t, m = cols["time_s"], cols["discharged_mass_kg"]
+    going = cols["phase"] >= 1 if "phase" in cols else np.ones_like(t, dtype=bool)
+    snaps = silo_snapshots(os.path.dirname(os.path.abspath(path)))
+    total = number_or_none(summary.get("total_mass_kg"))
+    picks = []
+    if going.any() and total and snaps:
+        t_open = t[going][0]
+        for frac in (0.25, 0.5):
+            hit = np.flatnonzero(going & (m >= frac * total))
+            if hit.size:
+                k = int(np.argmin([abs(s[0] - t[hit[0]]) for s in snaps]))
+                if snaps[k][0] > t_open:
+                    picks.append((frac, snaps[k]))
+    fig, axes = plt.subplots(1, 1 + len(picks), figsize=(4.6 * (1 + len(picks)), 4.4), squeeze=False)
+    axes = axes.ravel()
+    fu, fd = scale_of(m, "kg")
+    axes[0].plot(t[going], m[going] / fu, color="tab:blue", lw=1.6, label="simulated")
+    rate = number_or_none(summary.get("discharge_rate_kg_s"))
+    bev = number_or_none(summary.get("beverloo_rate_kg_s"))
+    if going.any() and bev:
+        t0 = t[going][0]
+        tt = np.linspace(t0, t[going][-1], 50)
+        axes[0].plot(tt, np.minimum(bev * (tt - t0), total or np.inf) / fu, color="tab:red", ls="--", lw=1.2,
+                     label=f"Beverloo {bev:.3g} kg/s")
+    axes[0].set_xlabel("time (s)")
+    axes[0].set_ylabel(f"discharged mass ({fd})")
+    axes[0].set_title("discharge" + (f": {rate:.3g} kg/s" if rate else ""))
+    axes[0].legend()
+    planar = bool(np.ptp(picks[0][1][1][:, 1]) < 1e-12) if picks else False
+    for ax, (frac, (ts, x, v)) in zip(axes[1:], picks):
+        keep = x[:, 2] > -2e-3  # the grains still in the silo and just below it
+        speed = np.linalg.norm(v[keep], axis=1)
+        horiz = x[keep, 0] if planar else np.hypot(x[keep, 0], x[keep, 1]) * np.sign(x[keep, 0])
+        sc = ax.scatter(horiz * 1e3, x[keep, 2] * 1e3, c=speed, s=6 if planar else 2, cmap="viridis",
+                        vmin=0, vmax=np.percentile(speed, 95) if speed.size else 1)
+        ax.set_aspect("equal")
+        ax.set_xlabel("x (mm)")
+        ax.set_ylabel("z (mm)")
+        ax.set_title(f"t = {ts:.3g} s ({100 * frac:.0f} % out)")
+        fig.colorbar(sc, ax=ax, label="speed (m/s)", shrink=0.8)
+    ratio, stag = number_or_none(summary.get("flow_pattern_ratio")), number_or_none(summary.get("stagnant_fraction"))
+    extra = f" (wall/centre speed {ratio:.2f}, {100 * stag:.1f} % stagnant)" if ratio is not None and stag is not None else ""
+    fig.suptitle(f"{title}: silo discharge{extra}")
+    fig.tight_layout()
+    save(fig, os.path.join(out, f"{stem}_discharge.png"), written)
 
 
 # ---------------------------------------------------------------------------------------------
@@ -761,6 +845,24 @@ def plot_fit(path, j, out, stem):
         ax.set_xlabel("normal stress [kPa]")
         ax.set_ylabel(f"shear stress [kPa] ({j['y_name']})")
         ax.set_title("yield locus tau = C + sigma tan(phi), least squares")
+    elif kind == "beverloo_fit":
+        d, rho, g = j["mean_diameter_m"], j["bulk_density_kg_m3"], j["g_m_s2"]
+        xl = np.linspace(0.98 * x.min(), 1.05 * x.max(), 80)
+        ax.plot(x * 1e3, y, "o", color="C3", ms=6, label="runs", zorder=5)
+        kf, n = j["k_fixed"], j["exponent"]
+        ok = xl > kf * d
+        ax.plot(xl[ok] * 1e3, j["c_with_exponent"] * rho * math.sqrt(g) * (xl[ok] - kf * d) ** n, "-", color="C0", lw=1.6,
+                label=f"k = {kf:g} fixed: n = {n:.3g} ± {j['exponent_se']:.2g}")
+        kk, nf = j["k_fitted"], j["n_fixed"]
+        ok = xl > kk * d
+        ax.plot(xl[ok] * 1e3, j["c_with_k"] * rho * math.sqrt(g) * (xl[ok] - kk * d) ** nf, "--", color="C2", lw=1.4,
+                label=f"n = {nf:g} fixed: k = {kk:.3g}, C = {j['c_with_k']:.3g}")
+        ok = xl > 1.5 * d
+        ax.plot(xl[ok] * 1e3, 0.58 * rho * math.sqrt(g) * (xl[ok] - 1.5 * d) ** nf, ":", color="0.4", lw=1.4,
+                label="Beverloo C = 0.58, k = 1.5")
+        ax.set_xlabel("orifice D [mm]")
+        ax.set_ylabel("discharge rate W [kg/s]")
+        ax.set_title(f"Beverloo's law, d = {d * 1e3:.3g} mm")
     elif kind == "calibration":
         plt.close(fig)
         fig, (ax, ax2) = plt.subplots(1, 2, figsize=(11, 4.2))

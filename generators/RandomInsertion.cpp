@@ -80,9 +80,11 @@ void insert_random(const InsertionSpec& spec, Particles& p) {
       if (reg.kind == InsertionRegion::Kind::Box) {
         x = {lo.x + r + (hi.x - lo.x - 2 * r) * rng.uniform(), lo.y + r + (hi.y - lo.y - 2 * r) * rng.uniform(),
              lo.z + r + (hi.z - lo.z - 2 * r) * rng.uniform()};
+        if (spec.planar) x.y = 0.5 * (lo.y + hi.y);
       } else {
         const double rr = (reg.radius - r) * std::sqrt(rng.uniform()), th = 2 * kPi * rng.uniform();
         x = {reg.cx + rr * std::cos(th), reg.cy + rr * std::sin(th), reg.zmin + r + (reg.zmax - reg.zmin - 2 * r) * rng.uniform()};
+        if (spec.planar) x.y = reg.cy;
       }
       int ix, iy, iz;
       cell(x, ix, iy, iz);

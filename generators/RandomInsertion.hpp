@@ -34,6 +34,7 @@ struct InsertionSpec {
   InsertionRegion region;
   std::uint64_t seed = 1;
   long max_attempts_per_particle = 2000;
+  bool planar = false;  // plane strain: every centre at the region's middle y (discs in the x-z plane)
 };
 
 // Appends spec.count spheres to p (sorted by height, which helps memory locality while settling).

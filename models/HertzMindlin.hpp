@@ -14,6 +14,8 @@ namespace gp {
 
 struct HertzMindlin {
   static constexpr const char* kName = "hertz_mindlin";
+  // dFn_el/d(delta) = 1.5 Fn_el / delta (Fn_el ~ delta^1.5): a servo wall's stiffness from the forces.
+  static constexpr double kTangentOverSecant = 1.5;
   struct Params {
     double estar = 0;  // effective Young's modulus [Pa]
     double gstar = 0;  // effective shear modulus [Pa]

@@ -80,6 +80,7 @@ void DirectShearScene::servo_lid(System& s, double stress, double vx) {
   st.kind = MotionStage::Kind::Servo;
   st.velocity = {vx, 0, 0};
   st.speed = c_.servo_speed;
+  st.gain = c_.servo_gain;
   st.force = stress * area_;
   st.integral_time = c_.servo_integral_time >= 0 ? c_.servo_integral_time
                                                  : 0.05 * c_.max_displacement_fraction * diameter_ / c_.shear_speed;
@@ -113,12 +114,15 @@ void DirectShearScene::lower_lid(System& s) {
 }
 
 bool DirectShearScene::held(const System& s, double target) {
-  if (std::abs(normal_stress(s) / target - 1) <= c_.servo_tolerance) {
-    if (held_since_ < 0) held_since_ = s.time;
-  } else {
-    held_since_ = -1;
+  // The lid force of a grain bed flickers from step to step (grains come and go under it): the
+  // stress is held when its mean over a block of hold_time is within tolerance of the target.
+  if (held_since_ < 0) { held_since_ = s.time; block_sum_ = 0; block_n_ = 0; }
+  block_sum_ += normal_stress(s);
+  ++block_n_;
+  if (s.time - held_since_ >= c_.hold_time) {
+    if (std::abs(block_sum_ / block_n_ / target - 1) <= c_.servo_tolerance) return true;
+    held_since_ = -1;  // a new block
   }
-  if (held_since_ >= 0 && s.time - held_since_ >= c_.hold_time) return true;
   if (s.time - phase_start_ >= c_.max_hold_time) {
     ++servo_timeouts_;
     return true;
@@ -278,6 +282,7 @@ void DirectShearScene::save_state(std::vector<double>& out) const {
   out.insert(out.end(), d_.begin(), d_.end());
   out.insert(out.end(), tau_.begin(), tau_.end());
   out.insert(out.end(), sigma_.begin(), sigma_.end());
+  out.insert(out.end(), {block_sum_, double(block_n_)});
 }
 
 void DirectShearScene::load_state(const std::vector<double>& in) {
@@ -291,6 +296,7 @@ void DirectShearScene::load_state(const std::vector<double>& in) {
     a->assign(n, 0.0);
     for (double& x : *a) x = get();
   }
+  if (get.left()) { block_sum_ = get(); block_n_ = long(get()); }  // not in checkpoints before block averages
 }
 
 }  // namespace gp

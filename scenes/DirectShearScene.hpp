@@ -40,7 +40,7 @@ class DirectShearScene final : public SceneController {
   void lower_lid(System& s);
   void servo_lid(System& s, double stress, double vx);
   void move_rings(System& s, double vx);
-  // Servo bookkeeping: true once the lid stress has stayed within tolerance of `target` for hold_time.
+  // Servo bookkeeping: true once the lid stress averaged over hold_time is within tolerance of `target`.
   bool held(const System& s, double target);
   DirectShearSpec c_;
   Phase phase_ = Phase::Settle;
@@ -50,6 +50,8 @@ class DirectShearScene final : public SceneController {
   double settle_time_ = 0, phase_start_ = 0, held_since_ = -1, ring_x0_ = 0, shear_x0_ = 0;
   double h_consolidated_ = 0, porosity_consolidated_ = 0;
   int servo_timeouts_ = 0;
+  double block_sum_ = 0;  // the stress summed over the current hold block, and its steps
+  long block_n_ = 0;
   // The shear test, thinned to a point per 1e-4 D of travel: displacement, tau, sigma.
   std::vector<double> d_, tau_, sigma_;
 };

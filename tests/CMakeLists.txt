@@ -29,6 +29,7 @@ gp_test(test_scenes scenes/test_scene_validation.cpp scenes/test_fuzz_regression
 gp_test(test_porcelain scenes/test_porcelain_pressing.cpp)
 gp_test(test_confined scenes/test_confined_compression.cpp)
 gp_test(test_shear scenes/test_direct_shear.cpp)
+gp_test(test_silo scenes/test_silo_discharge.cpp)
 gp_test(test_sweep core/test_sweep.cpp)
 gp_test(test_checkpoint core/test_checkpoint.cpp)
 gp_test(test_fit core/test_fit_law.cpp core/test_calibration.cpp)
