@@ -121,15 +121,25 @@ std::unique_ptr<BondKernel> make_bond_kernel(const std::string& model) {
 BondTimeSteps bond_time_steps(const System& s) {
   BondTimeSteps t;
   const BondList& b = s.bonds;
+  if (b.size() == 0) return t;
+  // Gershgorin row sums; a particle held fixed (inv_m = 0) adds nothing to its neighbours' rows.
+  std::vector<double> wa(s.p.size(), 0.0), wr(s.p.size(), 0.0);
   for (std::size_t k = 0; k < b.size(); ++k) {
+    if (b.broken[k]) continue;
     const BondMaterial& m = s.bond_materials[b.material[k]];
     const BondGeometry g = BondGeometry::of(b.diameter[k], b.length0[k]);
     const int i = b.i[k], j = b.j[k];
-    const double mmin = std::min(s.p.m[i], s.p.m[j]);
-    const double ip = std::min(1.0 / s.p.inv_inertia[i], 1.0 / s.p.inv_inertia[j]);
-    const double kb = std::max(m.young, m.shear()) * g.A / g.L0;
-    t.axial = std::min(t.axial, 2 * std::sqrt(mmin / kb));
-    t.rotational = std::min(t.rotational, 2 * std::sqrt(ip / (m.young * g.I / g.L0)));
+    const double kb = std::max(m.young, m.shear()) * g.A / g.L0, kr = m.young * g.I / g.L0;
+    const double mi = s.p.inv_m[i], mj = s.p.inv_m[j], ii = s.p.inv_inertia[i], ij = s.p.inv_inertia[j];
+    const double cm = std::sqrt(mi * mj), ci = std::sqrt(ii * ij);
+    wa[i] += kb * (mi + cm);
+    wa[j] += kb * (mj + cm);
+    wr[i] += kr * (ii + ci);
+    wr[j] += kr * (ij + ci);
+  }
+  for (std::size_t i = 0; i < s.p.size(); ++i) {
+    if (wa[i] > 0) t.axial = std::min(t.axial, 2 / std::sqrt(wa[i]));
+    if (wr[i] > 0) t.rotational = std::min(t.rotational, 2 / std::sqrt(wr[i]));
   }
   return t;
 }

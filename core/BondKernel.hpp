@@ -29,8 +29,12 @@ struct BondIndex {
   void build(const BondList& b, std::size_t nparticles);
 };
 
-// Stable time-step estimates of the bonds (physics.md, "Time step"): axial 2 sqrt(m_min / Kb) with
-// Kb = max(E A, G A)/L0, and rotational 2 sqrt(I_p / k_rot) with k_rot = E I / L0; minimum over bonds.
+// Stable time-step estimates of the bonds (physics.md, "Time step"): 2 / omega_max, with omega_max
+// bounded by Gershgorin's theorem on the mass-weighted stiffness matrix, row by row:
+//   axial      omega_i^2 <= sum over i's bonds of Kb (1/m_i + 1/sqrt(m_i m_j)),  Kb = max(E A, G A)/L0
+//   rotational omega_i^2 <= sum over i's bonds of k_rot (1/I_i + 1/sqrt(I_i I_j)), k_rot = E I / L0
+// so a particle with many bonds (15 in a porcelain granule) gets the step its bonds together allow,
+// not the one of its stiffest bond alone (the stability stress test went unstable at 0.3 of that).
 struct BondTimeSteps {
   double axial = 1e300, rotational = 1e300;
 };

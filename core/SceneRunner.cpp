@@ -86,6 +86,13 @@ void GenericScene::summary(const System& s, std::map<std::string, double>& value
   values["final_time_s"] = s.time;
   values["kinetic_energy_J"] = kinetic_energy(s);
   out << "  final time " << s.time << " s, kinetic energy " << kinetic_energy(s) << " J\n";
+  if (s.bonds.size() > 0) {
+    long broken = 0;
+    for (unsigned char b : s.bonds.broken) broken += b;
+    values["bonds"] = double(s.bonds.size());
+    values["bonds_broken"] = double(broken);
+    out << "  bonds " << s.bonds.size() << ", of which " << broken << " broken\n";
+  }
 }
 
 CostModel estimated_cost(int threads) {
@@ -326,7 +333,7 @@ void describe(const SceneSpec& spec, const BuiltScene& b, std::ostream& out, con
   out << "time step    Rayleigh " << b.ts.rayleigh << " s; contact time " << b.ts.contact_time << " s at expected impact speed "
       << b.ts.impact_speed << " m/s\n";
   if (s.bonds.size() > 0)
-    out << "             bonds: axial 2 sqrt(m/Kb) " << b.ts.bond_axial << " s, rotational 2 sqrt(I/k_rot) " << b.ts.bond_rotational
+    out << "             bonds: axial 2/omega_max (Gershgorin over each particle's bonds) " << b.ts.bond_axial << " s, rotational " << b.ts.bond_rotational
         << " s\n";
   out << "             stable limit min(Rayleigh, contact time/10" << (s.bonds.size() > 0 ? ", bond steps" : "") << ") = " << b.ts.critical << " s; chosen " << b.ts.chosen
       << " s (" << b.ts.fraction << " of the limit)\n";
@@ -433,6 +440,38 @@ RunOutcome run_scene(const SceneSpec& spec, BuiltScene& b, const RunOptions& opt
           << std::chrono::duration<double>(clock::now() - w0).count() << " s\n" << std::flush;
   };
 
+  // The largest overlap of a contact (bonded pairs are not contacts) as a fraction of the smaller
+  // radius, and between what.
+  struct Overlap {
+    double fraction = 0;
+    std::string between;
+  };
+  auto worst_overlap = [&] {
+    double worst = 0;
+    int wi = -1, wj = -1;
+    for (std::size_t q = 0; q < s.pairs.size(); ++q) {
+      const int i = s.pairs.first[q], j = s.pairs.second[q];
+      if (!s.pairs.bond.empty() && s.pairs.bond[q] >= 0 && !s.bonds.broken[s.pairs.bond[q]]) continue;  // bonded: no contact
+      const double delta = s.p.r[i] + s.p.r[j] - norm(s.p.x[j] - s.p.x[i]);
+      const double f = delta / std::min(s.p.r[i], s.p.r[j]);
+      if (f > worst) { worst = f; wi = s.p.id[i]; wj = s.p.id[j]; }
+    }
+    for (std::size_t w = 0; w < s.walls.size(); ++w)
+      for (int i : s.wall_contacts[w].particle) {
+        double dist;
+        Vec3 n;
+        if (s.walls[w].distance(s.p.x[i], dist, n) && (s.p.r[i] - dist) / s.p.r[i] > worst) {
+          worst = (s.p.r[i] - dist) / s.p.r[i];
+          wi = s.p.id[i];
+          wj = -1 - int(w);
+        }
+      }
+    Overlap o;
+    o.fraction = worst;
+    if (wi >= 0) o.between = "particle " + std::to_string(wi) + " and " + (wj >= 0 ? "particle " + std::to_string(wj) : "wall \"" + s.walls[-1 - wj].name + "\"");
+    return o;
+  };
+
   auto fail = [&](const std::string& why) {
     outcome.exit_code = 3;
     outcome.diagnosis = why;
@@ -445,6 +484,24 @@ RunOutcome run_scene(const SceneSpec& spec, BuiltScene& b, const RunOptions& opt
         << "       the last good state (t = " << good.time << " s, step " << good.step << ") is snapshot '"
         << "last_good_state' in " << res.h5_path() << "\n";
   };
+
+  if (!from) {
+    // A run must not start with an explosion: overlaps the generator or a particle file left are
+    // elastic energy the first steps turn into speed (a 10 % overlap of Hertz spheres: tens of m/s),
+    // which the time step, chosen for the scene's impact speed, may not resolve.
+    const Overlap o = worst_overlap();
+    if (o.fraction > spec.max_overlap_fraction) {
+      std::ostringstream m;
+      m << "the run starts with an overlap of " << std::setprecision(3) << o.fraction << " of the radius between " << o.between
+        << ", above the monitor's limit " << spec.max_overlap_fraction << " (/monitor/max_overlap_fraction); the contacts hold "
+        << L.e_el0 << " J of elastic energy: separate the particles (a looser packing, a larger insertion region) or settle them first";
+      fail(m.str());
+      return outcome.wall_seconds = total_wall(), outcome;
+    }
+    if (o.fraction > 0.05)
+      log << "warning: the run starts with an overlap of " << std::setprecision(3) << o.fraction << " of the radius between "
+          << o.between << "; the contacts hold " << L.e_el0 << " J of elastic energy, released as speed in the first steps\n";
+  }
 
   bool done = false;
   while (!done) {
@@ -465,29 +522,10 @@ RunOutcome run_scene(const SceneSpec& spec, BuiltScene& b, const RunOptions& opt
           return outcome.wall_seconds = total_wall(), outcome;
         }
       // 2. Overlaps.
-      double worst = 0;
-      int wi = -1, wj = -1;
-      for (std::size_t q = 0; q < s.pairs.size(); ++q) {
-        const int i = s.pairs.first[q], j = s.pairs.second[q];
-        if (!s.pairs.bond.empty() && s.pairs.bond[q] >= 0 && !s.bonds.broken[s.pairs.bond[q]]) continue;  // bonded: no contact
-        const double delta = s.p.r[i] + s.p.r[j] - norm(s.p.x[j] - s.p.x[i]);
-        const double f = delta / std::min(s.p.r[i], s.p.r[j]);
-        if (f > worst) { worst = f; wi = s.p.id[i]; wj = s.p.id[j]; }
-      }
-      for (std::size_t w = 0; w < s.walls.size(); ++w)
-        for (int i : s.wall_contacts[w].particle) {
-          double dist;
-          Vec3 n;
-          if (s.walls[w].distance(s.p.x[i], dist, n) && (s.p.r[i] - dist) / s.p.r[i] > worst) {
-            worst = (s.p.r[i] - dist) / s.p.r[i];
-            wi = s.p.id[i];
-            wj = -1 - int(w);
-          }
-        }
-      if (worst > spec.max_overlap_fraction) {
+      const Overlap o = worst_overlap();
+      if (o.fraction > spec.max_overlap_fraction) {
         std::ostringstream m;
-        m << "overlap of " << std::setprecision(3) << worst << " of the radius between particle " << wi << " and "
-          << (wj >= 0 ? "particle " + std::to_string(wj) : "wall \"" + s.walls[-1 - wj].name + "\"") << " at step " << s.step
+        m << "overlap of " << std::setprecision(3) << o.fraction << " of the radius between " << o.between << " at step " << s.step
           << " (t = " << s.time << " s) exceeds the limit " << spec.max_overlap_fraction
           << " (/monitor/max_overlap_fraction); reduce the time step or the loading speed, or stiffen the particles";
         fail(m.str());
@@ -588,6 +626,10 @@ RunOutcome run_scene(const SceneSpec& spec, BuiltScene& b, const RunOptions& opt
   std::error_code ec;
   std::filesystem::remove(ckpt_path, ec);
   log << "\nsummary\n" << sum.str();
+  if (b.ts.fraction > 1)
+    log << "  warning: the time step was " << std::setprecision(3) << b.ts.fraction
+        << " times the stable limit (allow_large_time_step): a run that stays finite can still be wrong (in the stability "
+           "stress test, 2 times the limit gave a final stress 40 % low); rerun at 1 or less to check\n";
   log << "  " << s.p.size() << " particles, " << s.step << " steps of " << s.dt << " s, " << s.search.rebuilds
       << " neighbour rebuilds, run time " << hms(outcome.wall_seconds) << " (" << std::setprecision(4) << outcome.wall_seconds
       << " s)" << (L.resumes ? ", over " + std::to_string(L.resumes + 1) + " sessions" : "") << "\n";

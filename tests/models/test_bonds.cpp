@@ -255,6 +255,62 @@ TEST_CASE("A free bonded cluster conserves momentum, angular momentum and energy
   CHECK(s.bonds_broken == 0);
 }
 
+// Many bonds per particle: a lattice cluster with face, edge and corner neighbours bonded (up to 26
+// bonds a particle, as in a porcelain granule's 15). The bond step bounds the cluster's highest
+// frequency over all of a particle's bonds together: just below it the explicit integrator stays
+// stable, while the old estimate from the stiffest single bond, 2 sqrt(m / Kb), is unstable.
+TEST_CASE("Bond time step of a densely bonded cluster: stable just below it, the single-bond estimate blows up", "[bond][timestep]") {
+  BondMaterial m = bond_material();
+  m.yield_strength = BondMaterial::kNever;
+  m.young = 1e12;  // bonds far stiffer than the contacts: the bond step is the limit
+  Interaction ia;
+  ia.restitution = 1.0;
+  ia.sliding_friction = 0.0;
+  auto cluster = [&] {
+    System s = one_material_system(Material{"p", 2500, 1e8, 0.3}, ia);
+    s.bond_materials = {m};
+    const int nside = 4;
+    for (int a = 0; a < nside; ++a)
+      for (int b = 0; b < nside; ++b)
+        for (int c = 0; c < nside; ++c) s.p.add({a * L0, b * L0, c * L0}, R, 2500, 0);
+    for (std::size_t i = 0; i < s.p.size(); ++i)
+      for (std::size_t j = i + 1; j < s.p.size(); ++j) {
+        const double l = norm(s.p.x[i] - s.p.x[j]);
+        if (l < 1.8 * L0) s.bonds.add(int(i), int(j), d, l);
+      }
+    std::mt19937_64 g(4);
+    std::uniform_real_distribution<double> u(-1, 1);
+    for (std::size_t i = 0; i < s.p.size(); ++i) s.p.v[i] = {1e-3 * u(g), 1e-3 * u(g), 1e-3 * u(g)};
+    return s;
+  };
+  auto grows = [&](double dt_over_limit, bool single_bond_estimate) {
+    System s = cluster();
+    auto ck = kernel(s);
+    auto bk = make_bond_kernel("elastic");
+    const BondTimeSteps ts = bond_time_steps(s);
+    double limit = std::min(ts.axial, ts.rotational);
+    if (single_bond_estimate) {  // 2 sqrt(m / Kb) of one bond, as before
+      const BondGeometry geo = BondGeometry::of(d, L0);
+      limit = 2 * std::sqrt(s.p.m[0] / (std::max(m.young, m.shear()) * geo.A / geo.L0));
+    }
+    s.dt = dt_over_limit * limit;
+    start(s, *ck, 0.2 * R);
+    bk->compute(s);
+    const double e0 = kinetic_energy(s) + bk->bond_energy(s);
+    double worst = e0;
+    for (int q = 0; q < 4000 && std::isfinite(worst) && worst < 1e6 * e0; ++q) {
+      step(s, *ck, bk.get());
+      worst = std::max(worst, kinetic_energy(s) + bk->bond_energy(s));
+    }
+    return worst / e0;
+  };
+  const BondTimeSteps ts = [&] { System s = cluster(); return bond_time_steps(s); }();
+  INFO("bond step (all bonds) " << ts.axial << " s axial, " << ts.rotational << " s rotational");
+  CHECK(grows(0.9, false) < 1.1);   // below the new limit: the energy stays
+  CHECK(!(grows(0.9, true) < 10));  // at 0.9 of the old single-bond limit: it blows up
+  CHECK(!(grows(4.0, false) < 10)); // and the new bound is not over-cautious by 4x
+}
+
 TEST_CASE("Bonded pairs exchange no contact force, a broken bond becomes a contact at once", "[bond][contact]") {
   // Two spheres overlapping by 10 % of a radius, held by a bond at that length (no bond force).
   BondMaterial m = bond_material();
