@@ -20,7 +20,11 @@ void visit_arrays(Sys& s, F&& f) {
   auto& p = s.p;
   f("particles/x", p.x); f("particles/v", p.v); f("particles/w", p.w); f("particles/f", p.f); f("particles/t", p.t);
   f("particles/r", p.r); f("particles/m", p.m); f("particles/inv_m", p.inv_m); f("particles/inv_inertia", p.inv_inertia);
-  f("particles/material", p.material); f("particles/id", p.id);
+  f("particles/material", p.material); f("particles/id", p.id); f("particles/clump", p.clump);
+  auto& c = s.clumps;
+  f("clumps/x", c.x); f("clumps/v", c.v); f("clumps/L", c.L); f("clumps/f", c.f); f("clumps/t", c.t); f("clumps/q", c.q);
+  f("clumps/m", c.m); f("clumps/inertia", c.inertia); f("clumps/offset", c.offset); f("clumps/member", c.member);
+  f("clumps/body", c.body);
   auto& b = s.bonds;
   f("bonds/i", b.i); f("bonds/j", b.j); f("bonds/diameter", b.diameter); f("bonds/length0", b.length0);
   f("bonds/material", b.material); f("bonds/normal", b.normal); f("bonds/tangential", b.tangential);
@@ -298,6 +302,15 @@ void restore_state(const std::string& path, System& s) {
     s.wall_contacts.resize(nw);
     visit_arrays(s, [&](const std::string& name, auto& a) {
       using T = typename std::decay_t<decltype(a)>::value_type;
+      // Checkpoints written before clumps have none: every particle a free sphere.
+      if ((name == "particles/clump" || name.rfind("clumps/", 0) == 0) && !h5::exists(f, name)) {
+        a.clear();
+        if constexpr (std::is_arithmetic_v<T>) {
+          if (name == "particles/clump") a.assign(n, T(-1));
+          if (name == "clumps/offset") a.assign(1, T(0));
+        }
+        return;
+      }
       const std::vector<unsigned char> bytes = h5::read_bytes(f, name);
       if (bytes.size() % sizeof(T)) throw std::runtime_error(path + ": " + name + " has a size that does not fit its type");
       a.resize(bytes.size() / sizeof(T));

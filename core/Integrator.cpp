@@ -207,6 +207,30 @@ void reorder_particles(System& s, const std::vector<int>& order) {
   }
   s.bonds_changed = true;
 
+  // Clump members in the new numbering (remove_particles takes whole clumps out).
+  ClumpList& cl = s.clumps;
+  if (cl.size()) {
+    if (m < n) {
+      ClumpList kept;
+      kept.offset = {0};
+      std::vector<int> new_id(cl.size(), -1);
+      for (std::size_t k = 0; k < cl.size(); ++k) {
+        if (inv[cl.member[cl.offset[k]]] < 0) continue;
+        new_id[k] = int(kept.size());
+        kept.x.push_back(cl.x[k]); kept.v.push_back(cl.v[k]); kept.L.push_back(cl.L[k]);
+        kept.f.push_back(cl.f[k]); kept.t.push_back(cl.t[k]);
+        kept.q.insert(kept.q.end(), cl.q.begin() + 4 * k, cl.q.begin() + 4 * k + 4);
+        kept.m.push_back(cl.m[k]); kept.inertia.push_back(cl.inertia[k]);
+        for (int q = cl.offset[k]; q < cl.offset[k + 1]; ++q) { kept.member.push_back(cl.member[q]); kept.body.push_back(cl.body[q]); }
+        kept.offset.push_back(int(kept.member.size()));
+      }
+      cl = std::move(kept);
+      for (int& c : p.clump)
+        if (c >= 0) c = new_id[c];
+    }
+    for (int& i : cl.member) i = inv[i];
+  }
+
   for (WallContactList& wl : s.wall_contacts) {
     std::vector<std::pair<int, ContactState>> c;
     c.reserve(wl.particle.size());
@@ -246,7 +270,16 @@ void sort_particles(System& s) {
 
 }  // namespace
 
-long remove_particles(System& s, const std::vector<char>& gone) {
+long remove_particles(System& s, const std::vector<char>& gone_asked) {
+  // A clump leaves whole: when one of its members goes, all go.
+  std::vector<char> gone = gone_asked;
+  if (s.clumps.size()) {
+    std::vector<char> clump_gone(s.clumps.size(), 0);
+    for (std::size_t i = 0; i < s.p.size(); ++i)
+      if (gone[i] && s.p.clump[i] >= 0) clump_gone[s.p.clump[i]] = 1;
+    for (std::size_t i = 0; i < s.p.size(); ++i)
+      if (s.p.clump[i] >= 0 && clump_gone[s.p.clump[i]]) gone[i] = 1;
+  }
   std::vector<int> order;
   order.reserve(s.p.size());
   for (int i = 0; i < int(s.p.size()); ++i)
@@ -298,7 +331,8 @@ void rebuild_neighbors(System& s) {
 }
 
 void step(System& s, ForceKernel& kernel, BondKernel* bonds) {
-  const double maxd2 = kick_drift(s);
+  double maxd2 = kick_drift(s);
+  if (s.clumps.size()) maxd2 = std::max(maxd2, clumps_kick_drift(s));
   move_walls(s);
   const double half = 0.5 * s.search.skin;
   if (std::sqrt(maxd2) + s.wall_travel > half) rebuild_neighbors(s);
@@ -306,6 +340,7 @@ void step(System& s, ForceKernel& kernel, BondKernel* bonds) {
   if (bonds) bonds->compute(s);
   if (s.planar) constrain_to_plane(s);
   kick(s);
+  if (s.clumps.size()) clumps_kick(s);
   s.time += s.dt;
   s.step++;
   advance_wall_stages(s);
@@ -315,6 +350,12 @@ double kinetic_energy(const System& s) {
   const Particles& p = s.p;
   double e = 0;
   const int n = int(p.size());
+  if (s.clumps.size()) {  // members move with their clump: its energy, not theirs
+#pragma omp parallel for reduction(+ : e)
+    for (int i = 0; i < n; ++i)
+      if (p.clump[i] < 0) e += 0.5 * p.m[i] * norm2(p.v[i]) + 0.5 / p.inv_inertia[i] * norm2(p.w[i]);
+    return e + clumps_kinetic_energy(s);
+  }
 #pragma omp parallel for reduction(+ : e)
   for (int i = 0; i < n; ++i) e += 0.5 * p.m[i] * norm2(p.v[i]) + 0.5 / p.inv_inertia[i] * norm2(p.w[i]);
   return e;

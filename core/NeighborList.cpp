@@ -92,6 +92,7 @@ void NeighborSearch::build(const Particles& p, PairList& pairs, int nblocks, con
             for (int k = g.start[c]; k < g.start[c + 1]; ++k) {
               const int j = g.index[k];
               if (j <= i) continue;
+              if (p.clump[i] >= 0 && p.clump[i] == p.clump[j]) continue;  // one rigid grain: never in contact
               const double cut = p.r[i] + p.r[j] + skin;
               if (norm2(p.x[j] - xi) < cut * cut) cand.push_back(j);
             }

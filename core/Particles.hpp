@@ -19,18 +19,21 @@ struct Particles {
   std::vector<double> inv_inertia;  // 1/(2/5 m r^2) [1/(kg m^2)]
   std::vector<int> material;      // index into the scene's material list
   std::vector<int> id;            // the particle's number as created (storage order changes when sorted)
+  std::vector<int> clump;         // the rigid clump it belongs to (System::clumps), -1: a free sphere
 
   std::size_t size() const { return x.size(); }
 
   void reserve(std::size_t n) {
     x.reserve(n); v.reserve(n); w.reserve(n); f.reserve(n); t.reserve(n);
     r.reserve(n); m.reserve(n); inv_m.reserve(n); inv_inertia.reserve(n); material.reserve(n); id.reserve(n);
+    clump.reserve(n);
   }
 
   // Frees the spare capacity left by growing the arrays (set-up adds particles one by one).
   void shrink_to_fit() {
     x.shrink_to_fit(); v.shrink_to_fit(); w.shrink_to_fit(); f.shrink_to_fit(); t.shrink_to_fit(); r.shrink_to_fit();
     m.shrink_to_fit(); inv_m.shrink_to_fit(); inv_inertia.shrink_to_fit(); material.shrink_to_fit(); id.shrink_to_fit();
+    clump.shrink_to_fit();
   }
 
   // Adds a solid sphere of uniform density.
@@ -42,6 +45,7 @@ struct Particles {
     inv_inertia.push_back(1.0 / (0.4 * mass * radius * radius));
     material.push_back(mat);
     id.push_back(int(id.size()));
+    clump.push_back(-1);
   }
 
   // Reorders storage: new slot k holds old particle order[k]; particles not in order are dropped.
@@ -52,7 +56,7 @@ struct Particles {
       for (std::size_t k = 0; k < order.size(); ++k) a[k] = old[order[k]];
     };
     apply(x); apply(v); apply(w); apply(f); apply(t);
-    apply(r); apply(m); apply(inv_m); apply(inv_inertia); apply(material); apply(id);
+    apply(r); apply(m); apply(inv_m); apply(inv_inertia); apply(material); apply(id); apply(clump);
   }
 };
 

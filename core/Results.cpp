@@ -116,6 +116,10 @@ void Results::snapshot(double time, const Particles& p, const std::string& label
     write_dataset(g, "material", sca.data(), n, 1);
     for (std::size_t q = 0; q < n; ++q) sca[q] = p.id[slot[q]];
     write_dataset(g, "id", sca.data(), n, 1);
+    if (std::any_of(p.clump.begin(), p.clump.end(), [](int c) { return c >= 0; })) {
+      for (std::size_t q = 0; q < n; ++q) sca[q] = p.clump[slot[q]];
+      write_dataset(g, "clump", sca.data(), n, 1);
+    }
     if (bonds && bonds->size() > 0) {
       std::vector<int> ends;
       for (std::size_t q = 0; q < bonds->size(); ++q)

@@ -320,8 +320,41 @@ void read_particles(JsonObject& root, SceneSpec& s) {
   ins.material = material_index(s.materials, po->string("material"), *po, "material");
   if (!s.materials.empty()) ins.density = s.materials[ins.material].density;
   ins.seed = std::uint64_t(po->integer("seed", 0, 1L << 62, 1));
-  if (auto so = po->object("radius_m", true)) ins.size = read_size(*so);
-  if (const double f = s.radius_factor(ins.material); f != 1.0) {
+  int clump = -1;
+  if (auto co = po->object("clump")) {
+    // Rigid multi-sphere grains: a preset, or the spheres as x, y, z, r quadruples [m].
+    std::vector<std::array<double, 4>> spheres;
+    std::string name = "custom";
+    if (co->has("preset") == co->has("spheres_m")) {
+      co->diag().error(co->path(), "give exactly one of \"preset\" (\"wheat_4\", \"wheat_8\") and \"spheres_m\"");
+    } else if (co->has("preset")) {
+      name = co->string("preset", {"wheat_4", "wheat_8"});
+      clump_preset(name, spheres);
+    } else {
+      const std::vector<double> v = co->number_array("spheres_m", 4);
+      if (v.size() % 4 != 0) co->diag().error(co->path() + "/spheres_m", "x, y, z, r for each sphere: a multiple of 4 numbers");
+      for (std::size_t k = 0; k + 3 < v.size(); k += 4) {
+        if (!(v[k + 3] > 0)) co->diag().error(co->path() + "/spheres_m", "sphere " + std::to_string(k / 4) + ": radius must be > 0");
+        spheres.push_back({v[k], v[k + 1], v[k + 2], v[k + 3]});
+      }
+    }
+    co->finish();
+    bool ok = !spheres.empty();
+    for (const auto& q : spheres) ok = ok && q[3] > 0;
+    if (ok) {
+      s.clump_shapes.push_back(make_clump_shape(spheres, name));
+      clump = int(s.clump_shapes.size()) - 1;
+      ins.clumps = true;
+      ins.size.kind = SizeDistribution::Kind::Constant;  // each clump in its bounding sphere
+      ins.size.a = ins.size.min = ins.size.max = s.clump_shapes.back().bounding_radius;
+    }
+    if (po->has("radius_m")) po->diag().error(po->path() + "/radius_m", "clumps have the size of their spheres: remove radius_m");
+  } else if (auto so = po->object("radius_m", true)) {
+    ins.size = read_size(*so);
+  }
+  if (clump >= 0 && s.radius_factor(ins.material) != 1.0)
+    po->diag().error(po->path() + "/clump", "swelling grains are spheres: the swelling model does not grow clumps");
+  if (const double f = s.radius_factor(ins.material); f != 1.0 && clump < 0) {
     // Swollen grains: every size of the (dry) distribution grows by the same factor.
     ins.size.a *= f;
     if (ins.size.kind != SizeDistribution::Kind::LogNormal) ins.size.b *= f;
@@ -350,6 +383,7 @@ void read_particles(JsonObject& root, SceneSpec& s) {
   }
   po->finish();
   s.insertions.push_back(ins);
+  s.insertion_clump.push_back(clump);
 }
 
 MotionStage read_stage(JsonObject& o) {

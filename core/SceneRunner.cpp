@@ -21,6 +21,8 @@
 #include "core/Provenance.hpp"
 #include "core/Results.hpp"
 #include "generators/GranulePlacement.hpp"
+#include "generators/RandomInsertion.hpp"
+#include "generators/Rng.hpp"
 #include "generators/GranuleTemplate.hpp"
 
 #include "Version.hpp"
@@ -211,7 +213,23 @@ BuiltScene build_scene(const SceneSpec& spec, std::unique_ptr<SceneController> c
   Diagnostics d;
   d.file = spec.file;
   try {
-    for (const auto& ins : spec.insertions) insert_random(ins, s.p);
+    for (std::size_t k = 0; k < spec.insertions.size(); ++k) {
+      const InsertionSpec& ins = spec.insertions[k];
+      const int shape = k < spec.insertion_clump.size() ? spec.insertion_clump[k] : -1;
+      if (shape < 0) {
+        insert_random(ins, s.p);
+        continue;
+      }
+      // Clumps in the bounding spheres placed, each turned at random (uniform over rotations, Shoemake 1992).
+      Rng rng(ins.seed ^ 0x9E3779B97F4A7C15ULL);
+      constexpr double kTwoPi = 6.283185307179586476925;
+      for (const auto& [x, r] : place_random(ins)) {
+        const double u1 = rng.uniform(), u2 = rng.uniform(), u3 = rng.uniform();
+        const std::array<double, 4> q = {std::sqrt(1 - u1) * std::sin(kTwoPi * u2), std::sqrt(1 - u1) * std::cos(kTwoPi * u2),
+                                         std::sqrt(u1) * std::sin(kTwoPi * u3), std::sqrt(u1) * std::cos(kTwoPi * u3)};
+        add_clump(s, spec.clump_shapes[shape], x, q, ins.density, ins.material);
+      }
+    }
     std::vector<long> ids;
     if (spec.granule) {
       // One granule, as generated (or as saved), centred where the scene says.
@@ -248,6 +266,10 @@ BuiltScene build_scene(const SceneSpec& spec, std::unique_ptr<SceneController> c
     d.error("/particles", e.what());
     d.throw_if_any();
   }
+  if (spec.plane_strain && s.clumps.size()) {
+    d.error("/plane_strain", "plane strain is for spheres (the 2D papers' discs); clumps turn in 3D");
+    d.throw_if_any();
+  }
   if (spec.plane_strain) {
     // Discs in one x-z plane: inserted particles are; granules and particle files must be too.
     s.planar = true;
@@ -274,6 +296,10 @@ BuiltScene build_scene(const SceneSpec& spec, std::unique_ptr<SceneController> c
   mass_balance(spec, X_of_particle, s);
   if (spec.mass_scale != 1) {
     s.mass_scale = spec.mass_scale;
+    for (std::size_t k = 0; k < s.clumps.size(); ++k) {
+      s.clumps.m[k] *= spec.mass_scale;
+      s.clumps.inertia[k] *= spec.mass_scale;
+    }
     for (std::size_t i = 0; i < s.p.size(); ++i) {
       s.p.m[i] *= spec.mass_scale;
       s.p.inv_m[i] /= spec.mass_scale;
@@ -398,6 +424,7 @@ RunOutcome run_scene(const SceneSpec& spec, BuiltScene& b, const RunOptions& opt
     k.compute(s);
     if (bk) bk->compute(s);
     if (s.planar) constrain_to_plane(s);
+    if (s.clumps.size()) clumps_gather(s);  // the first half kick of the clumps needs their forces
     res_ptr = std::make_unique<Results>(opt.out_dir, c.columns(), prov);
     c.row(s, row);
     res_ptr->add_row(row);

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "core/Wall.hpp"
+#include "core/Clumps.hpp"
 #include "generators/BondGenerator.hpp"
 #include "generators/GranulePacking.hpp"
 #include "generators/RandomInsertion.hpp"
@@ -158,8 +159,11 @@ struct SceneSpec {
   // Plane strain (the 2D papers' discs): particles move in the x-z plane and turn about y only.
   bool plane_strain = false;
 
-  // Particles: generated, or read from a CSV file.
+  // Particles: generated, or read from a CSV file. An insertion of clumps places clump_shapes[k]
+  // (insertion_clump[k] >= 0) in its bounding spheres.
   std::vector<InsertionSpec> insertions;
+  std::vector<int> insertion_clump;
+  std::vector<ClumpShape> clump_shapes;
   std::string particle_file;
   int particle_file_material = 0;
   std::optional<GranuleSource> granule;

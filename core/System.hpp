@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "core/Bonds.hpp"
+#include "core/Clumps.hpp"
 #include "core/NeighborList.hpp"
 #include "core/Particles.hpp"
 #include "core/Wall.hpp"
@@ -21,6 +22,7 @@ struct System {
 
   // Solid bonds (empty in scenes without bonds: then no bond code runs).
   BondList bonds;
+  ClumpList clumps;  // rigid multi-sphere grains (empty: every particle is a free sphere)
   std::vector<BondMaterial> bond_materials;
   bool bonds_changed = true;  // particle order or bond list changed: the bond index must be rebuilt
   long bonds_broken = 0;

@@ -46,7 +46,7 @@ double InsertionRegion::volume() const {
   return kPi * radius * radius * (zmax - zmin);
 }
 
-void insert_random(const InsertionSpec& spec, Particles& p) {
+std::vector<std::pair<Vec3, double>> place_random(const InsertionSpec& spec) {
   Rng rng(spec.seed);
   std::vector<double> radii(spec.count);
   for (auto& r : radii) r = sample_radius(spec.size, rng);
@@ -114,8 +114,16 @@ void insert_random(const InsertionSpec& spec, Particles& p) {
   std::vector<std::size_t> order(xs.size());
   std::iota(order.begin(), order.end(), 0);
   std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return xs[a].z < xs[b].z; });
-  p.reserve(p.size() + xs.size());
-  for (std::size_t q : order) p.add(xs[q], rs[q], spec.density, spec.material);
+  std::vector<std::pair<Vec3, double>> out;
+  out.reserve(xs.size());
+  for (std::size_t q : order) out.push_back({xs[q], rs[q]});
+  return out;
+}
+
+void insert_random(const InsertionSpec& spec, Particles& p) {
+  const auto placed = place_random(spec);
+  p.reserve(p.size() + placed.size());
+  for (const auto& [x, r] : placed) p.add(x, r, spec.density, spec.material);
 }
 
 }  // namespace gp

@@ -35,10 +35,14 @@ struct InsertionSpec {
   std::uint64_t seed = 1;
   long max_attempts_per_particle = 2000;
   bool planar = false;  // plane strain: every centre at the region's middle y (discs in the x-z plane)
+  bool clumps = false;  // the spheres are the bounding spheres of clumps (the scene puts the clumps in them)
 };
 
-// Appends spec.count spheres to p (sorted by height, which helps memory locality while settling).
-// Throws std::runtime_error when the region is too small for them.
+// Places spec.count non-overlapping spheres in the region: centres and radii, sorted by height
+// (which helps memory locality while settling). Throws std::runtime_error when the region is too
+// small for them.
+std::vector<std::pair<Vec3, double>> place_random(const InsertionSpec& spec);
+// Appends them to p.
 void insert_random(const InsertionSpec& spec, Particles& p);
 
 }  // namespace gp

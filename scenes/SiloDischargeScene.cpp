@@ -131,11 +131,22 @@ bool SiloDischargeScene::after_step(System& s) {
         if (s.p.x[i].z < c_.outlet.z - c_.removal_depth) {
           gone[i] = 1;
           ++n_gone;
-          removed_mass_ += s.p.m[i] / s.mass_scale;
           const double fall = c_.outlet.z - s.p.x[i].z;  // the grain may drift sideways below the outlet
           if (horizontal_distance(s.p.x[i]) > 0.5 * c_.orifice + s.p.r[i] + fall) ++escaped_;
         }
-      if (n_gone) remove_particles(s, gone);
+      if (n_gone) {
+        // A clump leaves whole, its members above the depth too.
+        if (s.clumps.size()) {
+          std::vector<char> clump_gone(s.clumps.size(), 0);
+          for (std::size_t i = 0; i < s.p.size(); ++i)
+            if (gone[i] && s.p.clump[i] >= 0) clump_gone[s.p.clump[i]] = 1;
+          for (std::size_t i = 0; i < s.p.size(); ++i)
+            if (s.p.clump[i] >= 0 && clump_gone[s.p.clump[i]]) gone[i] = 1;
+        }
+        for (std::size_t i = 0; i < s.p.size(); ++i)
+          if (gone[i]) removed_mass_ += s.p.m[i] / s.mass_scale;
+        remove_particles(s, gone);
+      }
       const double m = discharged_mass(s);
       if (m > m_.back()) {
         t_.push_back(s.time);

@@ -24,7 +24,7 @@ gp_test(test_contact models/test_contact_impact.cpp models/test_oblique_impact.c
 gp_test(test_bonds models/test_bonds.cpp)
 gp_test(test_reference models/test_reference_solutions.cpp)
 gp_test(test_moisture models/test_moisture.cpp)
-gp_test(test_core core/test_neighbor_list.cpp core/test_bed_physics.cpp core/test_walls_and_monitor.cpp)
+gp_test(test_core core/test_neighbor_list.cpp core/test_bed_physics.cpp core/test_walls_and_monitor.cpp core/test_clumps.cpp)
 gp_test(test_scenes scenes/test_scene_validation.cpp scenes/test_fuzz_regressions.cpp)
 gp_test(test_porcelain scenes/test_porcelain_pressing.cpp)
 gp_test(test_confined scenes/test_confined_compression.cpp)
