@@ -270,16 +270,18 @@ void sort_particles(System& s) {
 
 }  // namespace
 
+void whole_clumps(const System& s, std::vector<char>& gone) {
+  if (!s.clumps.size()) return;
+  std::vector<char> clump_gone(s.clumps.size(), 0);
+  for (std::size_t i = 0; i < s.p.size(); ++i)
+    if (gone[i] && s.p.clump[i] >= 0) clump_gone[s.p.clump[i]] = 1;
+  for (std::size_t i = 0; i < s.p.size(); ++i)
+    if (s.p.clump[i] >= 0 && clump_gone[s.p.clump[i]]) gone[i] = 1;
+}
+
 long remove_particles(System& s, const std::vector<char>& gone_asked) {
-  // A clump leaves whole: when one of its members goes, all go.
   std::vector<char> gone = gone_asked;
-  if (s.clumps.size()) {
-    std::vector<char> clump_gone(s.clumps.size(), 0);
-    for (std::size_t i = 0; i < s.p.size(); ++i)
-      if (gone[i] && s.p.clump[i] >= 0) clump_gone[s.p.clump[i]] = 1;
-    for (std::size_t i = 0; i < s.p.size(); ++i)
-      if (s.p.clump[i] >= 0 && clump_gone[s.p.clump[i]]) gone[i] = 1;
-  }
+  whole_clumps(s, gone);
   std::vector<int> order;
   order.reserve(s.p.size());
   for (int i = 0; i < int(s.p.size()); ++i)

@@ -21,7 +21,9 @@ void advance_wall_stages(System& s);
 // Rebuilds particle-particle and particle-wall candidate lists (history carried over).
 void rebuild_neighbors(System& s);
 
-// Takes the particles with gone[i] != 0 out of the run (with their pairs, bonds and wall contacts)
+// Marks every member of a clump one of whose members is marked: a clump leaves whole.
+void whole_clumps(const System& s, std::vector<char>& gone);
+// Takes the particles with gone[i] != 0 (and the rest of their clumps) out of the run (with their pairs, bonds and wall contacts)
 // and rebuilds the lists; returns how many went. System::particles_removed counts them all.
 long remove_particles(System& s, const std::vector<char>& gone);
 

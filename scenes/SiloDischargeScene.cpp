@@ -135,14 +135,7 @@ bool SiloDischargeScene::after_step(System& s) {
           if (horizontal_distance(s.p.x[i]) > 0.5 * c_.orifice + s.p.r[i] + fall) ++escaped_;
         }
       if (n_gone) {
-        // A clump leaves whole, its members above the depth too.
-        if (s.clumps.size()) {
-          std::vector<char> clump_gone(s.clumps.size(), 0);
-          for (std::size_t i = 0; i < s.p.size(); ++i)
-            if (gone[i] && s.p.clump[i] >= 0) clump_gone[s.p.clump[i]] = 1;
-          for (std::size_t i = 0; i < s.p.size(); ++i)
-            if (s.p.clump[i] >= 0 && clump_gone[s.p.clump[i]]) gone[i] = 1;
-        }
+        whole_clumps(s, gone);  // a clump leaves whole, its members above the depth too
         for (std::size_t i = 0; i < s.p.size(); ++i)
           if (gone[i]) removed_mass_ += s.p.m[i] / s.mass_scale;
         remove_particles(s, gone);
