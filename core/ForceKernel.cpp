@@ -161,6 +161,9 @@ class ContactForceKernel final : public ForceKernel {
     const int wm = wall.material;
     double fx = 0, fy = 0, fz = 0, fnsum = 0, power = 0, ksum = 0;
     int contacts = 0;
+    // Only a servo wall needs its contact stiffness (its gain).
+    bool servo = false;
+    for (const MotionStage& st : wall.motion.stages) servo = servo || st.kind == MotionStage::Kind::Servo;
 #pragma omp parallel for schedule(static) reduction(+ : fx, fy, fz, fnsum, power, contacts, ksum)
     for (int c = 0; c < nc; ++c) {
       const int i = wl.particle[c];
@@ -187,7 +190,7 @@ class ContactForceKernel final : public ForceKernel {
       fx -= fp.x; fy -= fp.y; fz -= fp.z;
       fnsum += cf.fn;
       power += dot(fp, vw);
-      ksum += Elastic::kTangentOverSecant * cf.fn_el / ck.delta;
+      if (servo) ksum += Elastic::kTangentOverSecant * cf.fn_el / ck.delta;
     }
     wall.force = {fx, fy, fz};
     wall.normal_force = fnsum;

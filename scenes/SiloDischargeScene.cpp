@@ -91,20 +91,18 @@ void SiloDischargeScene::open(System& s) {
   open_time_ = last_out_time_ = s.time;
   s.gravity = gravity_;
   // The settled fill: its height, its bulk density over the silo's cross-section, its grains' size.
-  double top = -1e300, vol = 0, dsum = 0;
+  double top = -1e300, dsum = 0;
   silo_half_width_ = 0;
   for (std::size_t i = 0; i < s.p.size(); ++i) {
     top = std::max(top, s.p.x[i].z + s.p.r[i]);
     silo_half_width_ = std::max(silo_half_width_, horizontal_distance(s.p.x[i]) + s.p.r[i]);
     dsum += 2 * s.p.r[i];
-    vol += 4.0 / 3.0 * kPi * s.p.r[i] * s.p.r[i] * s.p.r[i];
   }
   fill_height_ = top - c_.outlet.z;
   mean_diameter_ = s.p.size() ? dsum / double(s.p.size()) : 0.0;
   // Plane strain: a slab one mean diameter thick (discs of sphere volume in it).
   const double section = planar_ ? 2 * silo_half_width_ * mean_diameter_ : kPi * silo_half_width_ * silo_half_width_;
   bulk_density_ = total_mass_ / (section * fill_height_);
-  (void)vol;
   band_z_ = c_.outlet.z + (c_.flow_pattern_height >= 0 ? c_.flow_pattern_height : 0.5 * fill_height_);
   // The plug goes far below the silo: nothing touches it any more.
   Wall& plug = s.walls[plug_];
