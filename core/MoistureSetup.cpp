@@ -137,7 +137,8 @@ void mass_balance(const SceneSpec& spec, const std::vector<double>& X_of_particl
     const double solid = swollen ? m / (1 + X) : m;
     s.solid_mass += solid;
     s.water_mass += X * solid;
-    s.solid_volume += 4.0 / 3.0 * kPi * s.p.r[i] * s.p.r[i] * s.p.r[i];
+    // A clump's members overlap: their masses share the clump's, whose volume is the union's.
+    s.solid_volume += s.p.clump[i] >= 0 ? m / s.materials[mat].density : 4.0 / 3.0 * kPi * s.p.r[i] * s.p.r[i] * s.p.r[i];
   }
 }
 

@@ -127,6 +127,11 @@ TEST_CASE("Clumps poured into a frictionless box rest on the floor with their we
   for (const Wall& w : s.walls)
     if (w.name == "box/z-") floor = w.normal_force;
   CHECK(floor == Approx(weight).epsilon(5e-3));
+  // The solid volume (porosity) counts a clump's overlaps once: its mass over the density.
+  double spheres = 0;
+  for (double r : s.p.r) spheres += 4.0 / 3.0 * kPi * r * r * r;
+  CHECK(s.solid_volume == Approx(weight / 9.81 / 1200).epsilon(1e-12));
+  CHECK(s.solid_volume < 0.95 * spheres);
   for (std::size_t q = 0; q < s.pairs.size(); ++q) REQUIRE(s.p.clump[s.pairs.first[q]] != s.p.clump[s.pairs.second[q]]);
   CHECK(r.summary.at("kinetic_energy_J") < 1e-6 * weight * 0.03);  // at rest
 }
