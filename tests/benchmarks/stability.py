@@ -13,8 +13,8 @@ Cases:
   friction 0 and 10; restitution 0.01 and 1.0
   particles of 1 um and 100 um in one box (size ratio 100)
   pairs that start overlapping by 1 %, 10 %, 50 % of a radius
-  a long run: a free bonded granule, undamped and frictionless, for --long-steps steps: energy drift
-  per step and bonds lost
+  long runs: two spheres bouncing in a frictionless box at restitution 1 for --long-steps steps
+  (energy drift per step), and a bonded granule resting on a floor for a tenth of that (bonds lost)
 """
 import argparse
 import copy

@@ -27,6 +27,19 @@ BondMaterial bond_material() {
   return m;
 }
 
+// A cubic lattice of nside^3 touching spheres, L0 apart, with a bond (at its rest length) between
+// every pair closer than reach x L0: 1.01 bonds face neighbours, 1.8 face, edge and corner ones.
+void bonded_lattice(System& s, int nside, double reach) {
+  for (int a = 0; a < nside; ++a)
+    for (int b = 0; b < nside; ++b)
+      for (int c = 0; c < nside; ++c) s.p.add({a * L0, b * L0, c * L0}, R, 2500, 0);
+  for (std::size_t i = 0; i < s.p.size(); ++i)
+    for (std::size_t j = i + 1; j < s.p.size(); ++j) {
+      const double l = norm(s.p.x[i] - s.p.x[j]);
+      if (l < reach * L0) s.bonds.add(int(i), int(j), d, l);
+    }
+}
+
 System bonded_pair(const BondMaterial& m) {
   Interaction ia;
   System s = one_material_system(glass(), ia);
@@ -213,13 +226,7 @@ TEST_CASE("A free bonded cluster conserves momentum, angular momentum and energy
   ia.sliding_friction = 0.0;
   System s = one_material_system(Material{"p", 2500, 1e9, 0.3}, ia);
   s.bond_materials = {m};
-  const int nside = 4;
-  for (int a = 0; a < nside; ++a)
-    for (int b = 0; b < nside; ++b)
-      for (int c = 0; c < nside; ++c) s.p.add({a * L0, b * L0, c * L0}, R, 2500, 0);
-  for (std::size_t i = 0; i < s.p.size(); ++i)
-    for (std::size_t j = i + 1; j < s.p.size(); ++j)
-      if (norm(s.p.x[i] - s.p.x[j]) < 1.01 * L0) s.bonds.add(int(i), int(j), d, L0);
+  bonded_lattice(s, 4, 1.01);
   std::mt19937_64 g(9);
   std::uniform_real_distribution<double> u(-1, 1);
   for (std::size_t i = 0; i < s.p.size(); ++i) {
@@ -269,15 +276,7 @@ TEST_CASE("Bond time step of a densely bonded cluster: stable just below it, the
   auto cluster = [&] {
     System s = one_material_system(Material{"p", 2500, 1e8, 0.3}, ia);
     s.bond_materials = {m};
-    const int nside = 4;
-    for (int a = 0; a < nside; ++a)
-      for (int b = 0; b < nside; ++b)
-        for (int c = 0; c < nside; ++c) s.p.add({a * L0, b * L0, c * L0}, R, 2500, 0);
-    for (std::size_t i = 0; i < s.p.size(); ++i)
-      for (std::size_t j = i + 1; j < s.p.size(); ++j) {
-        const double l = norm(s.p.x[i] - s.p.x[j]);
-        if (l < 1.8 * L0) s.bonds.add(int(i), int(j), d, l);
-      }
+    bonded_lattice(s, 4, 1.8);
     std::mt19937_64 g(4);
     std::uniform_real_distribution<double> u(-1, 1);
     for (std::size_t i = 0; i < s.p.size(); ++i) s.p.v[i] = {1e-3 * u(g), 1e-3 * u(g), 1e-3 * u(g)};
