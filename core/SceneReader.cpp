@@ -436,9 +436,7 @@ MotionStage read_stage(JsonObject& o) {
 // The rings are open outside and the rims keep grains from crossing the shear plane outside the
 // ring they are in once the rings are offset; each ring's edge at the shear plane is a corner the
 // grains of the other ring meet (Wall::partner).
-void add_shear_cell(JsonObject& o, const Wall& proto, const std::vector<MotionStage>& stages, SceneSpec& s) {
-  if (!stages.empty()) o.diag().error(o.path() + "/motion", "a shear cell is moved by the direct_shear scene: remove \"motion\"");
-  const Vec3 c = o.vec3("base_center_m", Vec3{0, 0, 0});
+void add_ring_cell(JsonObject& o, const Wall& proto, const Vec3& c, SceneSpec& s) {
   const double d = o.number("diameter_m", 0, kInf, std::nullopt, true, "m");
   const double h1 = o.number("lower_height_m", 0, kInf, std::nullopt, true, "m");
   const double h2 = o.number("upper_height_m", 0, kInf, std::nullopt, true, "m");
@@ -446,6 +444,7 @@ void add_shear_cell(JsonObject& o, const Wall& proto, const std::vector<MotionSt
   const double rim = o.number("rim_width_m", 0, kInf, 0.15 * d, true, "m");
   const double clearance = o.number("lid_clearance_m", 0, 0.5 * d, 0.0, false, "m");
   o.finish();
+  s.shear_cells.push_back({proto.name, false, d, d});
   const double r = 0.5 * d, z1 = c.z + h1;
   auto part = [&](const char* name, Wall::Type type, Vec3 point, Vec3 normal) {
     Wall w = proto;
@@ -478,6 +477,94 @@ void add_shear_cell(JsonObject& o, const Wall& proto, const std::vector<MotionSt
   upper.partner = first + 1;  // the lower ring
   for (const Wall& w : {base, lower, lower_rim, upper, upper_rim, lid}) s.walls.push_back(w);
   update_wall_partners(s.walls);
+}
+
+// A box shear cell: the 2D Jenike chamber of seed 000 (Fig. 1a, PFC2D: 60 x 30 mm, two halves of
+// 15 mm) in plane strain, or a square-section box in 3D (a Casagrande shear box), shearing along x:
+//   NAME/base                      the floor (plane, normal +z)
+//   NAME/lower_ring/{left,right}   the lower box's side plates, base to shear plane
+//   NAME/upper_ring/{left,right}   the upper box's, shear plane to the top of the filling frame
+//   NAME/lower_rim/{left,right}    strips at the shear plane outside the lower box (normal +z)
+//   NAME/upper_rim/{left,right}    the same outside the upper box (normal -z)
+//   NAME/lid                       a plate, normal -z, parked at the top of the filling frame
+// and in 3D also /front and /back plates (normal along y) of both boxes and rims on all four sides.
+// A plate's edge at the shear plane is a corner for the grains of the other box only where it lies
+// inside that box (Wall::partner); the rims have no edges of their own.
+void add_box_cell(JsonObject& o, const Wall& proto, const Vec3& c, SceneSpec& s) {
+  const double L = o.number("length_m", 0, kInf, std::nullopt, true, "m");
+  const double D = o.number("depth_m", 0, kInf, std::nullopt, true, "m");
+  const double h1 = o.number("lower_height_m", 0, kInf, std::nullopt, true, "m");
+  const double h2 = o.number("upper_height_m", 0, kInf, std::nullopt, true, "m");
+  const double hf = o.number("filling_height_m", 0, kInf, h2, false, "m");
+  const double rim = o.number("rim_width_m", 0, kInf, 0.15 * L, true, "m");
+  const double clearance = o.number("lid_clearance_m", 0, 0.5 * std::min(L, D), 0.0, false, "m");
+  o.finish();
+  s.shear_cells.push_back({proto.name, true, L, D});
+  const bool planar = s.plane_strain;  // the grains stay on y = base_center y: no front and back
+  const double z1 = c.z + h1, top = z1 + h2 + hf;
+  const Vec3 ex{1, 0, 0}, ey{0, 1, 0}, ez{0, 0, 1};
+  auto plate = [&](const std::string& name, Vec3 point, Vec3 normal, Vec3 edge, double half_length, double half_width) {
+    Wall w = proto;
+    w.name = proto.name + "/" + name;
+    w.type = Wall::Type::Rectangle;
+    w.point = point;
+    w.normal = normal;
+    w.edge_axis = edge;
+    w.side_axis = cross(normal, edge);
+    w.radius = half_length;
+    w.half_width = half_width;
+    return w;
+  };
+  const int first = int(s.walls.size());
+  Wall base = proto;
+  base.name = proto.name + "/base";
+  base.type = Wall::Type::Plane;
+  base.point = c;
+  base.normal = ez;
+  s.walls.push_back(base);
+  // Side plates of one box between heights z_lo and z_hi; `partner_first` is where the other box's
+  // plates are (same order), -1 while they are not built yet.
+  auto sides = [&](const std::string& box, double z_lo, double z_hi) {
+    const double zm = 0.5 * (z_lo + z_hi), hl = 0.5 * (z_hi - z_lo);
+    std::vector<Wall> v = {plate(box + "/left", {c.x - 0.5 * L, c.y, zm}, ex, ez, hl, 0.5 * D),
+                           plate(box + "/right", {c.x + 0.5 * L, c.y, zm}, -ex, ez, hl, 0.5 * D)};
+    if (!planar) {
+      v.push_back(plate(box + "/front", {c.x, c.y - 0.5 * D, zm}, ey, ez, hl, 0.5 * L));
+      v.push_back(plate(box + "/back", {c.x, c.y + 0.5 * D, zm}, -ey, ez, hl, 0.5 * L));
+    }
+    return v;
+  };
+  // Strips at the shear plane round a box, facing `normal` (+z: the lower rim, -z: the upper).
+  auto rims = [&](const std::string& name, Vec3 normal) {
+    const double wy = planar ? 0.5 * D : 0.5 * D + rim;
+    std::vector<Wall> v = {plate(name + "/left", {c.x - 0.5 * L - 0.5 * rim, c.y, z1}, normal, ex, 0.5 * rim, wy),
+                           plate(name + "/right", {c.x + 0.5 * L + 0.5 * rim, c.y, z1}, normal, ex, 0.5 * rim, wy)};
+    if (!planar) {
+      v.push_back(plate(name + "/front", {c.x, c.y - 0.5 * D - 0.5 * rim, z1}, normal, ex, 0.5 * L, 0.5 * rim));
+      v.push_back(plate(name + "/back", {c.x, c.y + 0.5 * D + 0.5 * rim, z1}, normal, ex, 0.5 * L, 0.5 * rim));
+    }
+    for (Wall& w : v) w.face_only = true;
+    return v;
+  };
+  std::vector<Wall> lower = sides("lower_ring", c.z - 0.5 * rim, z1), upper = sides("upper_ring", z1, top);
+  const int lower_first = first + 1, upper_first = lower_first + int(lower.size());
+  for (std::size_t k = 0; k < lower.size(); ++k) {
+    lower[k].partner = upper_first + int(k);
+    upper[k].partner = lower_first + int(k);
+  }
+  for (auto* group : {&lower, &upper}) s.walls.insert(s.walls.end(), group->begin(), group->end());
+  for (const Wall& w : rims("lower_rim", ez)) s.walls.push_back(w);
+  for (const Wall& w : rims("upper_rim", -ez)) s.walls.push_back(w);
+  s.walls.push_back(plate("lid", {c.x, c.y, top}, -ez, ex, 0.5 * L - clearance, planar ? 0.5 * D : 0.5 * D - clearance));
+  update_wall_partners(s.walls);
+}
+
+void add_shear_cell(JsonObject& o, const Wall& proto, const std::vector<MotionStage>& stages, SceneSpec& s) {
+  if (!stages.empty()) o.diag().error(o.path() + "/motion", "a shear cell is moved by the direct_shear scene: remove \"motion\"");
+  const Vec3 c = o.vec3("base_center_m", Vec3{0, 0, 0});
+  const std::string shape = o.string("shape", {"ring", "box"}, "ring");
+  if (shape == "box") add_box_cell(o, proto, c, s);
+  else add_ring_cell(o, proto, c, s);
 }
 
 void read_walls(JsonObject& root, SceneSpec& s) {
@@ -671,7 +758,13 @@ DirectShearSpec read_direct_shear(JsonObject& o, const SceneSpec& s) {
   DirectShearSpec c;
   c.cell = o.string("cell_wall");
   bool found = false;
-  for (const auto& w : s.walls) found = found || w.name == c.cell + "/lid";
+  for (const auto& cell : s.shear_cells)
+    if (cell.name == c.cell) {
+      found = true;
+      c.box = cell.box;
+      c.cell_length = cell.length;
+      c.cell_area = cell.box ? cell.length * cell.depth : 0.25 * 3.14159265358979323846 * cell.length * cell.length;
+    }
   if (!found && !c.cell.empty()) o.diag().error(o.path() + "/cell_wall", "\"" + c.cell + "\" is not a wall of type \"shear_cell\"");
   read_settle(o, c.settle, true);
   c.normal_stress = o.number("normal_stress_Pa", 0, kInf, std::nullopt, true, "Pa");

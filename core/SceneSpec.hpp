@@ -62,6 +62,9 @@ struct ConfinedCompressionSpec {
 // sweep over normal_stress_Pa gives the yield locus (granupress fit-law --law yield_locus).
 struct DirectShearSpec {
   std::string cell;                  // name of a "shear_cell" wall
+  bool box = false;                  // the cell is a box (its walls are plates), not a cylinder
+  double cell_length = 0;            // the cell's diameter, or a box's length along the shear [m]
+  double cell_area = 0;              // its cross-section, pi D^2 / 4 or length x depth [m^2]
   SettleSpec settle;
   double normal_stress = 0;          // during the shear test [Pa]
   double consolidation_stress = 0;   // while consolidating and pre-shearing [Pa] (default: normal_stress)
@@ -73,9 +76,9 @@ struct DirectShearSpec {
   double max_hold_time = 0.5;        // longest wait for the servo to hold [s]
   double shear_speed = 0.01;         // [m/s]
   double preshear_displacement = 0;  // pre-shear travel [m] (0: no pre-shear)
-  double reading_fraction = 0.05;    // read the shear force at displacement = this x the cell diameter
-  double max_displacement_fraction = 0.06;  // shear until this x the cell diameter
-  double reading_window_fraction = 0.005;   // the reading averages over +- this x the diameter
+  double reading_fraction = 0.05;    // read the shear force at displacement = this x the cell length (diameter)
+  double max_displacement_fraction = 0.06;  // shear until this x the cell length
+  double reading_window_fraction = 0.005;   // the reading averages over +- this x the length
 };
 
 // One granule: generated (packing + bonds) or loaded from a template, placed at `center`.
@@ -170,6 +173,14 @@ struct SceneSpec {
   std::optional<GranuleBedSpec> granule_bed;
 
   std::vector<Wall> walls;
+  // Shear cells (walls of type "shear_cell"): a cylindrical cell's diameter, or a box's length
+  // along the shear (x) and depth (y); the direct_shear scene takes its area from them.
+  struct ShearCell {
+    std::string name;
+    bool box = false;
+    double length = 0, depth = 0;  // [m]
+  };
+  std::vector<ShearCell> shear_cells;
 
   // Solid bonds, from a file (paths are relative to the scene file).
   std::vector<BondMaterial> bond_materials;

@@ -26,9 +26,11 @@ struct Wall {
   // Disc: the annulus's inner edge is a circle particles touch (a silo's orifice), not only its face.
   bool inner_edge = false;
   // Rectangle: a plate centred on point, half-length `radius` along edge_axis and half_width along
-  // side_axis = normal x edge_axis; its face is touched from the front, its edges from any side.
+  // side_axis = normal x edge_axis; its face is touched from the front, its edges from any side
+  // (face_only: a box shear cell's rim, whose edges are the plates' edges).
   Vec3 edge_axis, side_axis;
   double half_width = 0;
+  bool face_only = false;
   // Cylinder: a ring of a shear cell. A particle whose centre lies outside the radius is beyond the
   // ring (it came there over a rim of the other ring) and does not touch its inner surface.
   bool open_outside = false;
@@ -36,9 +38,12 @@ struct Wall {
   // point and radius are (kept up to date by move_walls). A grain whose centre is beyond this ring's
   // end touches the ring's edge circle where that edge lies inside the other ring: the corner the
   // grains of the other ring meet once the rings are offset.
+  // Rectangle: a side plate of a box shear cell; the partner is the same side's plate of the other
+  // box, and an edge is touched only where it lies inside the other box (in front of that plate).
   int partner = -1;
   Vec3 partner_point;
   double partner_radius = 0;
+  Vec3 partner_normal;
   double axial_min = -std::numeric_limits<double>::infinity();  // cylinder extent along the axis from point [m]
   double axial_max = std::numeric_limits<double>::infinity();
   int material = 0;
@@ -93,7 +98,13 @@ struct Wall {
           n = -normal;
           return dist > 0;
         }
-        const Vec3 to_edge = point + edge_axis * cu + side_axis * cv - x;  // nearest point of the rim
+        if (face_only) return false;
+        const Vec3 edge = point + edge_axis * cu + side_axis * cv;  // nearest point of the rim
+        // A shear box's plate: its edge is a corner only where it lies inside the other box; where
+        // the two boxes' plates are flush (no offset yet) it is not, or a grain there would be
+        // pushed by both the plate's face and the other plate's edge.
+        if (partner >= 0 && !(dot(edge - partner_point, partner_normal) > 1e-9 * radius)) return false;
+        const Vec3 to_edge = edge - x;
         dist = norm(to_edge);
         if (dist == 0) return false;
         n = to_edge / dist;
@@ -128,12 +139,13 @@ struct Wall {
   }
 };
 
-// Brings each shear-cell ring's record of its partner ring (Wall::partner) up to date.
+// Brings each shear-cell ring's (or box plate's) record of its partner (Wall::partner) up to date.
 inline void update_wall_partners(std::vector<Wall>& walls) {
   for (Wall& w : walls)
     if (w.partner >= 0) {
       w.partner_point = walls[w.partner].point;
       w.partner_radius = walls[w.partner].radius;
+      w.partner_normal = walls[w.partner].normal;
     }
 }
 

@@ -12,6 +12,15 @@ namespace gp {
 namespace {
 constexpr double kPi = 3.14159265358979323846;
 int wall(const System& s, const std::string& name) { return find_wall(s, name, "direct_shear"); }
+// A part of the cell: the wall `name` (a ring cell) or the walls `name/...` (a box cell's plates).
+std::vector<int> parts(const System& s, const std::string& name, bool box) {
+  if (!box) return {wall(s, name)};
+  std::vector<int> v;
+  for (std::size_t i = 0; i < s.walls.size(); ++i)
+    if (s.walls[i].name.rfind(name + "/", 0) == 0) v.push_back(int(i));
+  if (v.empty()) throw SceneError("direct_shear: no walls named \"" + name + "/...\"\n");
+  return v;
+}
 // Mean and standard deviation of y over the points with lo <= x <= hi; NaN when there are none.
 void window_stats(const std::vector<double>& x, const std::vector<double>& y, double lo, double hi, double& mean, double& sd) {
   double s = 0, s2 = 0;
@@ -32,15 +41,19 @@ void DirectShearScene::start(System& s) {
   gravity_ = s.gravity;
   s.gravity = gravity_ * c_.settle.gravity_factor;
   base_ = wall(s, c_.cell + "/base");
-  lower_ = wall(s, c_.cell + "/lower_ring");
-  lower_rim_ = wall(s, c_.cell + "/lower_rim");
-  upper_ = wall(s, c_.cell + "/upper_ring");
-  upper_rim_ = wall(s, c_.cell + "/upper_rim");
   lid_ = wall(s, c_.cell + "/lid");
-  diameter_ = 2 * s.walls[upper_].radius;
-  area_ = kPi * 0.25 * diameter_ * diameter_;
+  lower_ = parts(s, c_.cell + "/lower_ring", c_.box);
+  for (int w : parts(s, c_.cell + "/lower_rim", c_.box)) lower_.push_back(w);
+  upper_ = parts(s, c_.cell + "/upper_ring", c_.box);
+  for (int w : parts(s, c_.cell + "/upper_rim", c_.box)) upper_.push_back(w);
+  diameter_ = c_.cell_length;
+  area_ = c_.cell_area;
   base_z_ = s.walls[base_].point.z;
-  ring_x0_ = s.walls[upper_].point.x;
+  ring_x0_ = s.walls[upper_[0]].point.x;
+  // Plane strain: the porosity is the 2D papers' (disc areas over the chamber's), not the slab's.
+  planar_ = s.planar;
+  solid_area_ = 0;
+  for (std::size_t i = 0; i < s.p.size(); ++i) solid_area_ += kPi * s.p.r[i] * s.p.r[i];
   const double top = particles_top(s);
   if (s.walls[lid_].point.z < top)
     throw SceneError("direct_shear: the lid (the top of the filling ring) is at z = " + std::to_string(s.walls[lid_].point.z) +
@@ -52,11 +65,17 @@ void DirectShearScene::start(System& s) {
 double DirectShearScene::normal_stress(const System& s) const { return s.walls[lid_].normal_force / area_; }
 
 double DirectShearScene::shear_force(const System& s) const {
-  return -(s.walls[upper_].force.x + s.walls[upper_rim_].force.x + s.walls[lid_].force.x);
+  double f = s.walls[lid_].force.x;
+  for (int w : upper_) f += s.walls[w].force.x;
+  return -f;
+}
+
+double DirectShearScene::porosity(const System& s, double h) const {
+  return planar_ ? 1 - solid_area_ / (diameter_ * h) : 1 - s.solid_volume / (area_ * h);
 }
 
 double DirectShearScene::shear_displacement(const System& s) const {
-  return phase_ == Phase::Shear || phase_ == Phase::Done ? s.walls[upper_].point.x - shear_x0_ : 0.0;
+  return phase_ == Phase::Shear || phase_ == Phase::Done ? s.walls[upper_[0]].point.x - shear_x0_ : 0.0;
 }
 
 void DirectShearScene::row(const System& s, std::vector<double>& out) const {
@@ -69,10 +88,10 @@ void DirectShearScene::row(const System& s, std::vector<double>& out) const {
          shear_force(s) / area_,
          normal_stress(s),
          h,
-         s.walls[lower_].force.x + s.walls[lower_rim_].force.x + s.walls[base_].force.x,
+         lower_reaction(s),
          kinetic_energy(s),
          double(s.contacts_pp),
-         1 - s.solid_volume / (area_ * h)};
+         porosity(s, h)};
 }
 
 void DirectShearScene::servo_lid(System& s, double stress, double vx) {
@@ -89,8 +108,14 @@ void DirectShearScene::servo_lid(System& s, double stress, double vx) {
   held_since_ = -1;
 }
 
+double DirectShearScene::lower_reaction(const System& s) const {
+  double f = s.walls[base_].force.x;
+  for (int w : lower_) f += s.walls[w].force.x;
+  return f;
+}
+
 void DirectShearScene::move_rings(System& s, double vx) {
-  for (int w : {upper_, upper_rim_}) {
+  for (int w : upper_) {
     std::vector<MotionStage> stages;
     if (vx != 0) {
       MotionStage st;
@@ -139,7 +164,7 @@ bool DirectShearScene::after_step(System& s) {
     case Phase::Consolidate: {
       if (!held(s, c_.consolidation_stress)) return false;
       h_consolidated_ = s.walls[lid_].point.z - base_z_;
-      porosity_consolidated_ = 1 - s.solid_volume / (area_ * h_consolidated_);
+      porosity_consolidated_ = porosity(s, h_consolidated_);
       phase_start_ = s.time;
       move_rings(s, c_.shear_speed);
       if (c_.preshear_displacement > 0) {
@@ -147,13 +172,13 @@ bool DirectShearScene::after_step(System& s) {
         phase_ = Phase::Preshear;
       } else {
         servo_lid(s, c_.normal_stress, c_.shear_speed);
-        shear_x0_ = s.walls[upper_].point.x;
+        shear_x0_ = s.walls[upper_[0]].point.x;
         phase_ = Phase::Shear;
       }
       return false;
     }
     case Phase::Preshear: {
-      if (s.walls[upper_].point.x - ring_x0_ < c_.preshear_displacement) return false;
+      if (s.walls[upper_[0]].point.x - ring_x0_ < c_.preshear_displacement) return false;
       move_rings(s, 0);
       servo_lid(s, c_.normal_stress, 0);
       phase_ = Phase::ChangeStress;
@@ -164,7 +189,7 @@ bool DirectShearScene::after_step(System& s) {
       if (!held(s, c_.normal_stress)) return false;
       move_rings(s, c_.shear_speed);
       servo_lid(s, c_.normal_stress, c_.shear_speed);
-      shear_x0_ = s.walls[upper_].point.x;
+      shear_x0_ = s.walls[upper_[0]].point.x;
       phase_ = Phase::Shear;
       phase_start_ = s.time;
       return false;
@@ -192,7 +217,7 @@ double DirectShearScene::progress(const System& s) const {
   switch (phase_) {
     case Phase::Settle: return 0.3 * std::min(1.0, s.time / std::max(c_.settle.max_time, 1e-30));
     case Phase::Consolidate: return 0.35;
-    case Phase::Preshear: return 0.35 + 0.2 * std::clamp((s.walls[upper_].point.x - ring_x0_) / c_.preshear_displacement, 0.0, 1.0);
+    case Phase::Preshear: return 0.35 + 0.2 * std::clamp((s.walls[upper_[0]].point.x - ring_x0_) / c_.preshear_displacement, 0.0, 1.0);
     case Phase::ChangeStress: return 0.55;
     case Phase::Shear: return 0.6 + 0.4 * std::clamp(shear_displacement(s) / travel, 0.0, 1.0);
     case Phase::Done: return 1;

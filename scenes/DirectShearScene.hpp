@@ -1,12 +1,12 @@
-// DirectShearScene: the Jenike direct shear test (seed 003, wheat, PFC3D; seed 000, biomass; ASTM
-// D6128) in a "shear_cell" wall. Phases: settle under gravity (lid parked above the grains);
+// DirectShearScene: the Jenike direct shear test (seed 003, wheat, PFC3D; seed 000, biomass, PFC2D;
+// ASTM D6128) in a "shear_cell" wall: a cylindrical cell, or a box (the 2D chamber in plane strain). Phases: settle under gravity (lid parked above the grains);
 // consolidate (the lid is lowered onto the grains and a servo holds the consolidation stress);
 // optional pre-shear (upper ring and lid move sideways at that stress); change of stress (rings
 // stopped, the servo moves to the test's normal stress); shear (upper ring and lid move sideways at
 // constant speed while the lid holds the normal stress).
-//   normal stress sigma = lid force / (pi D^2 / 4); shear stress tau = sideways force the grains put
-//   on the upper ring, its rim and the lid / (pi D^2 / 4) (seed 003, eq. 6), read at the shear
-//   displacement dl = 0.05 D (averaged over a window), and its peak.
+//   normal stress sigma = lid force / A (A = pi D^2 / 4, or a box's length x depth); shear stress
+//   tau = sideways force the grains put on the upper ring, its rim and the lid / A (seed 003, eq. 6),
+//   read at the shear displacement dl = 0.05 D (D: a box's length; averaged over a window), and its peak.
 // One normal stress per run: a sweep over /direct_shear/normal_stress_Pa gives the yield locus
 // tau = C + sigma tan(phi) (granupress fit-law --law yield_locus).
 #pragma once
@@ -34,6 +34,7 @@ class DirectShearScene final : public SceneController {
   double normal_stress(const System& s) const;   // lid force / area [Pa]
   double shear_force(const System& s) const;     // on the moving parts, against the motion [N]
   double shear_displacement(const System& s) const;  // of the upper ring since the shear test began [m]
+  double lower_reaction(const System& s) const;      // sideways force on the base, the lower ring and its rim [N]
 
  private:
   enum class Phase { Settle, Consolidate, Preshear, ChangeStress, Shear, Done };
@@ -44,7 +45,11 @@ class DirectShearScene final : public SceneController {
   bool held(const System& s, double target);
   DirectShearSpec c_;
   Phase phase_ = Phase::Settle;
-  int base_ = -1, lower_ = -1, lower_rim_ = -1, upper_ = -1, upper_rim_ = -1, lid_ = -1;
+  double porosity(const System& s, double h) const;  // of a sample of height h
+  int base_ = -1, lid_ = -1;
+  std::vector<int> lower_, upper_;  // the lower and the upper ring (a box's plates) and their rims
+  bool planar_ = false;
+  double solid_area_ = 0;  // plane strain: the discs' area [m^2]
   Vec3 gravity_;  // the scene's (settling may use more)
   double area_ = 0, diameter_ = 0, base_z_ = 0, est_total_ = 0;
   double settle_time_ = 0, phase_start_ = 0, held_since_ = -1, ring_x0_ = 0, shear_x0_ = 0;
