@@ -195,11 +195,20 @@ bool DirectShearScene::after_step(System& s) {
       return false;
     }
     case Phase::Shear: {
+      // Every step goes into the bin's means: the lid and ring forces ring with the bed's elastic
+      // modes (a 2.5 kHz, +-12 % swing in the 2D chamber), and one value per bin aliases them
+      // (the first 2D runs read sigma 10 % low from single samples where the bin means agree with
+      // the target within 1 %).
       const double d = shear_displacement(s);
+      bin_tau_ += shear_force(s) / area_;
+      bin_sigma_ += normal_stress(s);
+      ++bin_n_;
       if (d_.empty() || d - d_.back() >= 1e-4 * diameter_) {
         d_.push_back(d);
-        tau_.push_back(shear_force(s) / area_);
-        sigma_.push_back(normal_stress(s));
+        tau_.push_back(bin_tau_ / bin_n_);
+        sigma_.push_back(bin_sigma_ / bin_n_);
+        bin_tau_ = bin_sigma_ = 0;
+        bin_n_ = 0;
       }
       if (d < c_.max_displacement_fraction * diameter_) return false;
       move_rings(s, 0);
@@ -307,7 +316,7 @@ void DirectShearScene::save_state(std::vector<double>& out) const {
   out.insert(out.end(), d_.begin(), d_.end());
   out.insert(out.end(), tau_.begin(), tau_.end());
   out.insert(out.end(), sigma_.begin(), sigma_.end());
-  out.insert(out.end(), {block_sum_, double(block_n_)});
+  out.insert(out.end(), {block_sum_, double(block_n_), bin_tau_, bin_sigma_, double(bin_n_)});
 }
 
 void DirectShearScene::load_state(const std::vector<double>& in) {
@@ -322,6 +331,7 @@ void DirectShearScene::load_state(const std::vector<double>& in) {
     for (double& x : *a) x = get();
   }
   if (get.left()) { block_sum_ = get(); block_n_ = long(get()); }  // not in checkpoints before block averages
+  if (get.left()) { bin_tau_ = get(); bin_sigma_ = get(); bin_n_ = long(get()); }  // nor before bin means
 }
 
 }  // namespace gp

@@ -57,8 +57,11 @@ class DirectShearScene final : public SceneController {
   int servo_timeouts_ = 0;
   double block_sum_ = 0;  // the stress summed over the current hold block, and its steps
   long block_n_ = 0;
-  // The shear test, thinned to a point per 1e-4 D of travel: displacement, tau, sigma.
+  // The shear test, a point per 1e-4 D of travel: displacement, and tau and sigma averaged over the
+  // steps since the last point (their sums and count so far in bin_*).
   std::vector<double> d_, tau_, sigma_;
+  double bin_tau_ = 0, bin_sigma_ = 0;
+  long bin_n_ = 0;
 };
 
 }  // namespace gp

@@ -68,11 +68,16 @@ void SiloDischargeScene::flow_pattern_speeds(const System& s, double& v_wall, do
   n_wall = n_centre = 0;
   if (phase_ == Phase::Settle) return;
   const double h = 0.5 * c_.band_width;
+  // The wall's grains are the outermost band_width of the band: where the wall is at that height (a
+  // vertical side, or a hopper plate) needs no geometry.
+  double rho_max = 0;
+  for (std::size_t i = 0; i < s.p.size(); ++i)
+    if (std::abs(s.p.x[i].z - band_z_) <= h) rho_max = std::max(rho_max, horizontal_distance(s.p.x[i]));
   for (std::size_t i = 0; i < s.p.size(); ++i) {
     if (std::abs(s.p.x[i].z - band_z_) > h) continue;
     const double rho = horizontal_distance(s.p.x[i]);
     if (rho < h) { v_centre -= s.p.v[i].z; ++n_centre; }
-    else if (rho > silo_half_width_ - c_.band_width) { v_wall -= s.p.v[i].z; ++n_wall; }
+    else if (rho > rho_max - c_.band_width) { v_wall -= s.p.v[i].z; ++n_wall; }
   }
   if (n_wall) v_wall /= n_wall;
   if (n_centre) v_centre /= n_centre;
