@@ -68,11 +68,11 @@ void SiloDischargeScene::flow_pattern_speeds(const System& s, double& v_wall, do
   n_wall = n_centre = 0;
   if (phase_ == Phase::Settle) return;
   const double h = 0.5 * c_.band_width;
-  // The wall's grains are the outermost band_width of the band: where the wall is at that height (a
-  // vertical side, or a hopper plate) needs no geometry.
+  // The wall's grains: centres within band_width of the wall, which at that height (a vertical
+  // side, or a hopper plate) is where the outermost grain's surface is: no geometry needed.
   double rho_max = 0;
   for (std::size_t i = 0; i < s.p.size(); ++i)
-    if (std::abs(s.p.x[i].z - band_z_) <= h) rho_max = std::max(rho_max, horizontal_distance(s.p.x[i]));
+    if (std::abs(s.p.x[i].z - band_z_) <= h) rho_max = std::max(rho_max, horizontal_distance(s.p.x[i]) + s.p.r[i]);
   for (std::size_t i = 0; i < s.p.size(); ++i) {
     if (std::abs(s.p.x[i].z - band_z_) > h) continue;
     const double rho = horizontal_distance(s.p.x[i]);
