@@ -29,9 +29,14 @@ class ContactForceKernel final : public ForceKernel {
   std::string name() const override { return Law::name(); }
 
   void compute(System& s) override {
-    // Bonded pairs exchange no contact force while the bond holds: checked only in scenes with bonds.
+    // Bonded pairs exchange no contact force while the bond holds: checked only in scenes with bonds
+    // (and not compiled at all with -DGRANUPRESS_BONDS=OFF, the benchmark of what the check costs).
+#ifdef GRANUPRESS_NO_BONDS
+    pair_pass<false>(s);
+#else
     if (s.pairs.bond.empty()) pair_pass<false>(s);
     else pair_pass<true>(s);
+#endif
     // Walls, one after another; a particle appears once per wall list, so no races.
     for (std::size_t wi = 0; wi < s.walls.size(); ++wi) wall_forces(s, s.walls[wi], s.wall_contacts[wi]);
   }
