@@ -1,0 +1,169 @@
+#!/usr/bin/python3
+"""Run time against error over the accuracy knobs of porcelain die pressing, and the rules drawn from it.
+
+    tests/benchmarks/accuracy_grid.py [--build build] [--out out/accuracy] [--analyse-only]
+
+Runs `granupress sweep scenes/porcelain/accuracy_study.json --out OUT --processes 1`: 29 settings of
+the reduced bed scenes/porcelain/accuracy_bed.json, one thread each (mass scaling factor 1-1e4,
+time step 0.05-0.5 of the stable limit, punch speed 0.02-1 m/s, Verlet skin 0.05-0.4 of the largest
+diameter: one knob at a time around 25 / 0.3 / 0.2 m/s / 0.2, and a few combinations). Then, against
+run 0, the finest setting (no mass scaling, 0.05 of the limit, 0.02 m/s, skin 0.2):
+  - the relative L2 error of each stress-strain curve over 15-60 % strain and the relative error of
+    the wet green density where the stress first reaches 25 MPa (the definitions of sweep_error.py),
+  - scenes/porcelain/accuracy_grid.csv: one row per setting, with its wall time and steps,
+  - scenes/porcelain/accuracy_pareto.png: both errors against wall time, Pareto fronts marked,
+  - data/accuracy_rules.json: the table a scene's "accuracy" budget is met from (core/AccuracyRules.hpp).
+--analyse-only reuses OUT/sweep.csv. The wall times are one core of a shared machine: they scatter.
+"""
+import argparse
+import csv
+import json
+import math
+import os
+import subprocess
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from sweep_error import density_at, interp, read_series  # noqa: E402  (one definition of the errors)
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+STUDY = "scenes/porcelain/accuracy_study.json"
+KNOBS = [("/mass_scaling/factor", "mass_scaling_factor"), ("/time_step/fraction_of_critical", "fraction_of_critical"),
+         ("/die_pressing/punch_speed_m_s", "punch_speed_m_s"), ("/neighbor/skin_fraction_of_diameter", "skin_fraction_of_diameter")]
+WINDOW = (0.15, 0.60)
+STRESS = 25e6
+BUDGET = (0.02, 0.005)  # the defaults' budget: stress-strain error, green density error
+
+
+def errors(out_dir):
+    with open(os.path.join(out_dir, "sweep.csv")) as f:
+        table = list(csv.DictReader(f))
+    import h5py
+    rows = []
+    for r in table:
+        k = int(r["run"])
+        row = {"run": k, **{name: float(r[path]) for path, name in KNOBS}, "exit_code": int(r["exit_code"]),
+               "wall_s": float(r["wall_s"]), "steps": float("nan")}
+        if row["exit_code"] == 0:
+            row["series"] = read_series(os.path.join(out_dir, f"run_{k}", "series.csv"))
+            with h5py.File(os.path.join(out_dir, f"run_{k}", "results.h5"), "r") as h:
+                row["steps"] = float(h["summary"].attrs["steps"])
+        rows.append(row)
+    ref = rows[0]
+    if ref["exit_code"] != 0:
+        sys.exit(f"{out_dir}: the reference run 0 failed (exit code {ref['exit_code']})")
+    e0, s0, r0 = ref["series"]
+    grid = [WINDOW[0] + (WINDOW[1] - WINDOW[0]) * i / 199 for i in range(200)]
+    ref_curve = [interp(x, e0, s0) for x in grid]
+    ref_norm = math.sqrt(sum(v * v for v in ref_curve))
+    rho_ref = density_at(STRESS, e0, s0, r0)
+    for row in rows:
+        row["stress_rel_error"] = row["density_rel_error"] = float("nan")
+        if "series" not in row:
+            continue
+        e, s, r = row.pop("series")
+        if e[-1] < WINDOW[1] - 1e-3:
+            continue  # stopped before the end of the window: no error to compare
+        cur = [interp(x, e, s) for x in grid]
+        row["stress_rel_error"] = math.sqrt(sum((u - v) ** 2 for u, v in zip(cur, ref_curve))) / ref_norm
+        row["density_rel_error"] = (density_at(STRESS, e, s, r) - rho_ref) / rho_ref
+    return rows
+
+
+def pareto(points):
+    """Indices of the points no other point beats in both cost and error (cheapest first)."""
+    front, best = [], float("inf")
+    for i in sorted(range(len(points)), key=lambda i: (points[i][0], points[i][1])):
+        if points[i][1] < best:
+            front.append(i)
+            best = points[i][1]
+    return front
+
+
+def label(r):
+    return f"m{r['mass_scaling_factor']:g} f{r['fraction_of_critical']:g} v{r['punch_speed_m_s']:g} s{r['skin_fraction_of_diameter']:g}"
+
+
+def plot(rows, chosen, path):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, axes = plt.subplots(1, 2, figsize=(12, 5))
+    for ax, key, budget, name in [(axes[0], "stress_rel_error", BUDGET[0], "stress-strain error, rel. L2 over 15-60 % strain"),
+                                  (axes[1], "density_rel_error", BUDGET[1], "|green density error| at 25 MPa")]:
+        pts = [(r["wall_s"], max(abs(r[key]), 1e-6)) for r in rows]
+        ax.loglog([p[0] for p in pts], [p[1] for p in pts], "o", color="tab:blue", ms=5, label="measured setting")
+        front = pareto(pts)
+        ax.step([pts[i][0] for i in front], [pts[i][1] for i in front], where="post", color="tab:red", lw=1)
+        ax.plot([pts[i][0] for i in front], [pts[i][1] for i in front], "o", mfc="none", mec="tab:red", ms=10,
+                label="Pareto front")
+        for i in front:
+            ax.annotate(label(rows[i]), pts[i], fontsize=7, xytext=(4, 3), textcoords="offset points")
+        if chosen is not None:
+            ax.plot([chosen["wall_s"]], [max(abs(chosen[key]), 1e-6)], "*", color="tab:green", ms=14,
+                    label="cheapest within 2 % / 0.5 %")
+        ax.axhline(budget, color="tab:red", ls="--", lw=1, label=f"budget {100 * budget:g} %")
+        ax.set_xlabel("wall time, one core (s)")
+        ax.set_ylabel(name)
+        ax.legend(fontsize=8)
+    fig.suptitle("accuracy grid on scenes/porcelain/accuracy_bed.json (232 particles), against "
+                 "m1 f0.05 v0.02 s0.2 (m: mass factor, f: fraction of the stable step, v: punch m/s, s: skin)", fontsize=9)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--build", default=os.path.join(ROOT, "build"))
+    ap.add_argument("--out", default=os.path.join(ROOT, "out", "accuracy"))
+    ap.add_argument("--analyse-only", action="store_true")
+    a = ap.parse_args()
+    if not a.analyse_only:
+        subprocess.run([os.path.join(a.build, "granupress"), "sweep", os.path.join(ROOT, STUDY), "--out", a.out,
+                        "--processes", "1"], check=False)
+    rows = errors(a.out)
+    ref, measured = rows[0], [r for r in rows[1:] if not math.isnan(r["stress_rel_error"]) and not math.isnan(r["density_rel_error"])]
+    ok = [r for r in measured if r["stress_rel_error"] <= BUDGET[0] and abs(r["density_rel_error"]) <= BUDGET[1]]
+    chosen = min(ok, key=lambda r: r["wall_s"]) if ok else None
+
+    cols = ["run", *[n for _, n in KNOBS], "stress_rel_error", "density_rel_error", "wall_s", "steps", "exit_code"]
+    with open(os.path.join(ROOT, "scenes", "porcelain", "accuracy_grid.csv"), "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(cols)
+        for r in rows:
+            w.writerow([f"{r[c]:.6g}" if isinstance(r[c], float) else r[c] for c in cols])
+    plot(measured, chosen, os.path.join(ROOT, "scenes", "porcelain", "accuracy_pareto.png"))
+
+    commit = subprocess.run(["git", "-C", ROOT, "rev-parse", "--short", "HEAD"], capture_output=True, text=True).stdout.strip()
+    six = lambda x: float(f"{x:.6g}")  # noqa: E731
+    rules = {
+        "about": "Measured error and cost of each accuracy setting against the finest (the reference); a scene's "
+                 "\"accuracy\" budget picks the cheapest within it (core/AccuracyRules.hpp). Errors: relative L2 of the "
+                 "stress-strain curve over the strain window, |relative error| of the wet green density at the stress.",
+        "measured_on": "scenes/porcelain/accuracy_bed.json",
+        "measured_with": f"tests/benchmarks/accuracy_grid.py over {STUDY} (git {commit}), one thread per run",
+        "strain_window": list(WINDOW),
+        "density_at_stress_Pa": STRESS,
+        "reference": {**{n: ref[n] for _, n in KNOBS}, "wall_s": six(ref["wall_s"]), "steps": ref["steps"]},
+        "settings": [{**{n: r[n] for _, n in KNOBS}, "stress_rel_error": six(r["stress_rel_error"]),
+                      "density_rel_error": six(abs(r["density_rel_error"])), "wall_s": six(r["wall_s"]), "steps": r["steps"]}
+                     for r in measured],
+    }
+    with open(os.path.join(ROOT, "data", "accuracy_rules.json"), "w") as f:
+        json.dump(rules, f, indent=1)
+        f.write("\n")
+
+    print(f"reference: {label(ref)}, {ref['wall_s']:.1f} s, {ref['steps']:.0f} steps")
+    print(f"{'run':>3} {'setting':<28} {'stress err':>10} {'density err':>11} {'wall s':>8} {'steps':>9}")
+    for r in rows[1:]:
+        print(f"{r['run']:>3} {label(r):<28} {100 * r['stress_rel_error']:>9.3g}% {100 * r['density_rel_error']:>10.3g}% "
+              f"{r['wall_s']:>8.1f} {r['steps']:>9.0f}" + ("" if r["exit_code"] == 0 else f"  exit code {r['exit_code']}"))
+    if chosen:
+        print(f"cheapest within {100 * BUDGET[0]:g} % and {100 * BUDGET[1]:g} %: {label(chosen)} (run {chosen['run']}, "
+              f"{chosen['wall_s']:.1f} s)")
+    else:
+        print("no setting within the default budget")
+
+
+if __name__ == "__main__":
+    main()
