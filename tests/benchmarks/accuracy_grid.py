@@ -8,8 +8,10 @@ the reduced bed scenes/porcelain/accuracy_bed.json, one thread each (mass scalin
 time step 0.05-0.5 of the stable limit, punch speed 0.02-1 m/s, Verlet skin 0.05-0.4 of the largest
 diameter: one knob at a time around 25 / 0.3 / 0.2 m/s / 0.2, and a few combinations). Then, against
 run 0, the finest setting (no mass scaling, 0.05 of the limit, 0.02 m/s, skin 0.2):
-  - the relative L2 error of each stress-strain curve over 15-60 % strain and the relative error of
-    the wet green density where the stress first reaches 25 MPa (the definitions of sweep_error.py),
+  - the relative L2 error of each stress-strain curve over 15-60 % strain (the issue's window) and over
+    15-40 % (the rules' window: past about 42 % strain this single-layer bed is squeezed to overlaps of
+    half a radius and more, and its curves fork between runs), and the relative error of the wet green
+    density where the stress first reaches 25 MPa (the definitions of sweep_error.py),
   - scenes/porcelain/accuracy_grid.csv: one row per setting, with its wall time and steps,
   - scenes/porcelain/accuracy_pareto.png: both errors against wall time, Pareto fronts marked,
   - data/accuracy_rules.json: the table a scene's "accuracy" budget is met from (core/AccuracyRules.hpp).
@@ -30,7 +32,8 @@ ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)
 STUDY = "scenes/porcelain/accuracy_study.json"
 KNOBS = [("/mass_scaling/factor", "mass_scaling_factor"), ("/time_step/fraction_of_critical", "fraction_of_critical"),
          ("/die_pressing/punch_speed_m_s", "punch_speed_m_s"), ("/neighbor/skin_fraction_of_diameter", "skin_fraction_of_diameter")]
-WINDOW = (0.15, 0.60)
+WINDOW = (0.15, 0.60)  # the issue's window
+RULES_WINDOW = (0.15, 0.40)  # the window the rules use (see the README: past 40 % this bed's curves fork)
 STRESS = 25e6
 BUDGET = (0.02, 0.005)  # the defaults' budget: stress-strain error, green density error
 
@@ -53,19 +56,23 @@ def errors(out_dir):
     if ref["exit_code"] != 0:
         sys.exit(f"{out_dir}: the reference run 0 failed (exit code {ref['exit_code']})")
     e0, s0, r0 = ref["series"]
-    grid = [WINDOW[0] + (WINDOW[1] - WINDOW[0]) * i / 199 for i in range(200)]
-    ref_curve = [interp(x, e0, s0) for x in grid]
-    ref_norm = math.sqrt(sum(v * v for v in ref_curve))
     rho_ref = density_at(STRESS, e0, s0, r0)
+
+    def l2(e, s, window):
+        grid = [window[0] + (window[1] - window[0]) * i / 199 for i in range(200)]
+        ref_curve = [interp(x, e0, s0) for x in grid]
+        cur = [interp(x, e, s) for x in grid]
+        return math.sqrt(sum((u - v) ** 2 for u, v in zip(cur, ref_curve))) / math.sqrt(sum(v * v for v in ref_curve))
+
     for row in rows:
-        row["stress_rel_error"] = row["density_rel_error"] = float("nan")
+        row["stress_rel_error"] = row["stress_rel_error_rules"] = row["density_rel_error"] = float("nan")
         if "series" not in row:
             continue
         e, s, r = row.pop("series")
         if e[-1] < WINDOW[1] - 1e-3:
             continue  # stopped before the end of the window: no error to compare
-        cur = [interp(x, e, s) for x in grid]
-        row["stress_rel_error"] = math.sqrt(sum((u - v) ** 2 for u, v in zip(cur, ref_curve))) / ref_norm
+        row["stress_rel_error"] = l2(e, s, WINDOW)
+        row["stress_rel_error_rules"] = l2(e, s, RULES_WINDOW)
         row["density_rel_error"] = (density_at(STRESS, e, s, r) - rho_ref) / rho_ref
     return rows
 
@@ -88,10 +95,12 @@ def plot(rows, chosen, path):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    fig, axes = plt.subplots(1, 2, figsize=(12, 5))
-    for ax, key, budget, name in [(axes[0], "stress_rel_error", BUDGET[0], "stress-strain error, rel. L2 over 15-60 % strain"),
-                                  (axes[1], "density_rel_error", BUDGET[1], "|green density error| at 25 MPa")]:
-        pts = [(r["wall_s"], max(abs(r[key]), 1e-6)) for r in rows]
+    fig, axes = plt.subplots(1, 3, figsize=(17, 5.2))
+    panels = [("stress_rel_error", BUDGET[0], "stress-strain error, rel. L2 over 15-60 % strain"),
+              ("stress_rel_error_rules", BUDGET[0], "stress-strain error, rel. L2 over 15-40 % strain (the rules)"),
+              ("density_rel_error", BUDGET[1], "|green density error| at 25 MPa")]
+    for ax, (key, budget, name) in zip(axes, panels):
+        pts = [(r["wall_s"], max(abs(r[key]), 1e-5)) for r in rows]
         ax.loglog([p[0] for p in pts], [p[1] for p in pts], "o", color="tab:blue", ms=5, label="measured setting")
         front = pareto(pts)
         ax.step([pts[i][0] for i in front], [pts[i][1] for i in front], where="post", color="tab:red", lw=1)
@@ -100,16 +109,16 @@ def plot(rows, chosen, path):
         for i in front:
             ax.annotate(label(rows[i]), pts[i], fontsize=7, xytext=(4, 3), textcoords="offset points")
         if chosen is not None:
-            ax.plot([chosen["wall_s"]], [max(abs(chosen[key]), 1e-6)], "*", color="tab:green", ms=14,
-                    label="cheapest within 2 % / 0.5 %")
+            ax.plot([chosen["wall_s"]], [max(abs(chosen[key]), 1e-5)], "*", color="tab:green", ms=14,
+                    label="cheapest within 2 % (15-40 %) and 0.5 %")
         ax.axhline(budget, color="tab:red", ls="--", lw=1, label=f"budget {100 * budget:g} %")
         ax.set_xlabel("wall time, one core (s)")
         ax.set_ylabel(name)
-        ax.legend(fontsize=8)
-    fig.suptitle("accuracy grid on scenes/porcelain/accuracy_bed.json (232 particles), against "
-                 "m1 f0.05 v0.02 s0.2 (m: mass factor, f: fraction of the stable step, v: punch m/s, s: skin)", fontsize=9)
+        ax.legend(fontsize=7)
+    fig.suptitle("accuracy grid on scenes/porcelain/accuracy_bed.json (232 particles), against m1 f0.05 v0.02 s0.2 "
+                 "(m: mass factor, f: fraction of the stable step, v: punch speed m/s, s: skin / largest diameter)", fontsize=9)
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    fig.savefig(path, dpi=100)
 
 
 def main():
@@ -123,18 +132,23 @@ def main():
                         "--processes", "1"], check=False)
     rows = errors(a.out)
     ref, measured = rows[0], [r for r in rows[1:] if not math.isnan(r["stress_rel_error"]) and not math.isnan(r["density_rel_error"])]
-    ok = [r for r in measured if r["stress_rel_error"] <= BUDGET[0] and abs(r["density_rel_error"]) <= BUDGET[1]]
+    ok = [r for r in measured if r["stress_rel_error_rules"] <= BUDGET[0] and abs(r["density_rel_error"]) <= BUDGET[1]
+          and r["punch_speed_m_s"] == 0.2]  # at the default scene's punch speed
     chosen = min(ok, key=lambda r: r["wall_s"]) if ok else None
 
-    cols = ["run", *[n for _, n in KNOBS], "stress_rel_error", "density_rel_error", "wall_s", "steps", "exit_code"]
+    cols = ["run", *[n for _, n in KNOBS], "stress_rel_error", "stress_rel_error_rules", "density_rel_error", "wall_s", "steps",
+            "exit_code"]
+    names = {"stress_rel_error": "stress_rel_error_15_60", "stress_rel_error_rules": "stress_rel_error_15_40"}
     with open(os.path.join(ROOT, "scenes", "porcelain", "accuracy_grid.csv"), "w", newline="") as f:
         w = csv.writer(f)
-        w.writerow(cols)
+        w.writerow([names.get(c, c) for c in cols])
         for r in rows:
             w.writerow([f"{r[c]:.6g}" if isinstance(r[c], float) else r[c] for c in cols])
     plot(measured, chosen, os.path.join(ROOT, "scenes", "porcelain", "accuracy_pareto.png"))
 
-    commit = subprocess.run(["git", "-C", ROOT, "rev-parse", "--short", "HEAD"], capture_output=True, text=True).stdout.strip()
+    import h5py
+    with h5py.File(os.path.join(a.out, "run_0", "results.h5"), "r") as h:  # the binary that ran, not the checkout
+        commit = h.attrs["git_commit"].decode() if isinstance(h.attrs["git_commit"], bytes) else str(h.attrs["git_commit"])
     six = lambda x: float(f"{x:.6g}")  # noqa: E731
     rules = {
         "about": "Measured error and cost of each accuracy setting against the finest (the reference); a scene's "
@@ -142,10 +156,10 @@ def main():
                  "stress-strain curve over the strain window, |relative error| of the wet green density at the stress.",
         "measured_on": "scenes/porcelain/accuracy_bed.json",
         "measured_with": f"tests/benchmarks/accuracy_grid.py over {STUDY} (git {commit}), one thread per run",
-        "strain_window": list(WINDOW),
+        "strain_window": list(RULES_WINDOW),
         "density_at_stress_Pa": STRESS,
         "reference": {**{n: ref[n] for _, n in KNOBS}, "wall_s": six(ref["wall_s"]), "steps": ref["steps"]},
-        "settings": [{**{n: r[n] for _, n in KNOBS}, "stress_rel_error": six(r["stress_rel_error"]),
+        "settings": [{**{n: r[n] for _, n in KNOBS}, "stress_rel_error": six(r["stress_rel_error_rules"]),
                       "density_rel_error": six(abs(r["density_rel_error"])), "wall_s": six(r["wall_s"]), "steps": r["steps"]}
                      for r in measured],
     }
@@ -154,12 +168,13 @@ def main():
         f.write("\n")
 
     print(f"reference: {label(ref)}, {ref['wall_s']:.1f} s, {ref['steps']:.0f} steps")
-    print(f"{'run':>3} {'setting':<28} {'stress err':>10} {'density err':>11} {'wall s':>8} {'steps':>9}")
+    print(f"{'run':>3} {'setting':<26} {'stress 15-60':>12} {'15-40':>8} {'density':>9} {'wall s':>7} {'steps':>8}")
     for r in rows[1:]:
-        print(f"{r['run']:>3} {label(r):<28} {100 * r['stress_rel_error']:>9.3g}% {100 * r['density_rel_error']:>10.3g}% "
-              f"{r['wall_s']:>8.1f} {r['steps']:>9.0f}" + ("" if r["exit_code"] == 0 else f"  exit code {r['exit_code']}"))
+        print(f"{r['run']:>3} {label(r):<26} {100 * r['stress_rel_error']:>11.3g}% {100 * r['stress_rel_error_rules']:>7.3g}% "
+              f"{100 * r['density_rel_error']:>8.3g}% "
+              f"{r['wall_s']:>7.1f} {r['steps']:>8.0f}" + ("" if r["exit_code"] == 0 else f"  exit code {r['exit_code']}"))
     if chosen:
-        print(f"cheapest within {100 * BUDGET[0]:g} % and {100 * BUDGET[1]:g} %: {label(chosen)} (run {chosen['run']}, "
+        print(f"cheapest at 0.2 m/s within {100 * BUDGET[0]:g} % (15-40 %) and {100 * BUDGET[1]:g} %: {label(chosen)} (run {chosen['run']}, "
               f"{chosen['wall_s']:.1f} s)")
     else:
         print("no setting within the default budget")
