@@ -55,6 +55,16 @@ std::string settings_used_json(const SceneSpec& spec, const BuiltScene& b, int t
                      {"granule_std_percent", spec.moisture->granule_std_percent}, {"parameters_used", spec.moisture_record}};
     if (!b.granule_moisture_percent.empty()) j["moisture"]["granule_percent"] = b.granule_moisture_percent;
   }
+  if (spec.accuracy) {
+    // What the error budget set, so that the run's record says where its knobs came from.
+    const auto& a = *spec.accuracy;
+    const AccuracySetting& p = a.pick.setting;
+    j["accuracy"] = {{"rules_file", a.rules_file}, {"set_by_budget", a.applied}, {"explicit", a.explicit_},
+                     {"predicted_stress_rel_error", p.stress_rel_error}, {"predicted_density_rel_error", p.density_rel_error},
+                     {"within_budget", a.pick.within_budget}};
+    if (a.budget.stress_rel_error) j["accuracy"]["stress_rel_error"] = *a.budget.stress_rel_error;
+    if (a.budget.density_rel_error) j["accuracy"]["density_rel_error"] = *a.budget.density_rel_error;
+  }
   j["time_step"] = {{"chosen_s", b.ts.chosen}, {"fraction_of_limit", b.ts.fraction}, {"limit_s", b.ts.critical},
                     {"rayleigh_s", b.ts.rayleigh}, {"contact_time_s", b.ts.contact_time}, {"impact_speed_m_s", b.ts.impact_speed},
                     {"bond_axial_s", number(b.ts.bond_axial)}, {"bond_rotational_s", number(b.ts.bond_rotational)}};

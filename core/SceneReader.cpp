@@ -5,6 +5,8 @@
 #include <sstream>
 #include <tuple>
 
+#include "Version.hpp"
+#include "core/AccuracyRules.hpp"
 #include "core/JsonReader.hpp"
 #include "core/SceneSpec.hpp"
 #include "models/SwellingBed.hpp"
@@ -732,6 +734,60 @@ DiePressingSpec read_die_pressing(JsonObject& o, const SceneSpec& s) {
   return d;
 }
 
+// "accuracy": the cheapest measured setting within the budget sets the knobs the scene leaves out;
+// a knob the scene sets itself wins (the pick is then made among the settings that have it).
+void read_accuracy(JsonObject& a, SceneSpec& s, const AccuracyFixed& fixed, bool explicit_dt_s, bool explicit_skin_m) {
+  Diagnostics& d = a.diag();
+  AccuracyBudget b;
+  // Both keys are read even when absent, so that a misspelt one gets its "did you mean".
+  constexpr double kAbsent = 2;  // outside the allowed range: never a budget
+  const double stress = a.number("stress_rel_error", 0, 1, kAbsent, true);
+  const double density = a.number("density_rel_error", 0, 1, kAbsent, true);
+  if (stress != kAbsent) b.stress_rel_error = stress;
+  if (density != kAbsent) b.density_rel_error = density;
+  const std::string rules_file = a.has("rules_file") ? relative_to(s.file, a.string("rules_file"))
+                                                     : std::string(kSourceDir) + "/data/accuracy_rules.json";
+  a.finish();
+  if (!a.has("stress_rel_error") && !a.has("density_rel_error"))
+    d.error(a.path(), "give \"stress_rel_error\" and/or \"density_rel_error\"; allowed: relative errors, numbers > 0 and <= 1");
+  if (!s.die_pressing) d.error(a.path(), "the accuracy rules were measured on die pressing; allowed only with \"scene\": \"die_pressing\"");
+  if (!d.errors.empty()) return;
+  AccuracyRules rules;
+  try {
+    rules = read_accuracy_rules(rules_file);
+  } catch (const SceneError& e) {
+    std::string why = e.what();
+    if (!why.empty() && why.back() == '\n') why.pop_back();
+    return d.error(a.path() + "/rules_file", "the rules file cannot be used: " + why);
+  }
+  SceneSpec::AccuracyChoice c;
+  try {
+    c.pick = pick_accuracy_setting(rules, b, s.die_pressing->punch_speed, fixed);
+  } catch (const AccuracyError& e) {
+    return d.error(a.path() + (e.field.empty() ? "" : "/" + e.field), e.what());
+  }
+  c.budget = b;
+  c.rules_file = rules_file;
+  c.measured_on = rules.measured_on;
+  c.reference_wall_s = rules.reference_wall_s;
+  c.reference_steps = rules.reference_steps;
+  c.window_lo = rules.window_lo;
+  c.window_hi = rules.window_hi;
+  const AccuracySetting& p = c.pick.setting;
+  auto knob = [&](const char* name, bool is_explicit, double scene_value, double picked, double& target) {
+    if (is_explicit) return c.explicit_.push_back(std::string(name) + " = " + num(scene_value));
+    target = picked;
+    c.applied.push_back(std::string(name) + " = " + num(picked));
+  };
+  knob("/mass_scaling/factor", bool(fixed.mass_scaling_factor), s.mass_scale, p.mass_scaling_factor, s.mass_scale);
+  if (explicit_dt_s) c.explicit_.push_back("/time_step/dt_s = " + num(s.dt) + " (not a fraction of the limit: not in the table)");
+  else knob("/time_step/fraction_of_critical", bool(fixed.fraction_of_critical), s.dt_fraction, p.fraction_of_critical, s.dt_fraction);
+  if (explicit_skin_m) c.explicit_.push_back("/neighbor/skin_m = " + num(s.skin) + " (absolute: not in the table)");
+  else knob("/neighbor/skin_fraction_of_diameter", bool(fixed.skin_fraction_of_diameter), s.skin_fraction,
+            p.skin_fraction_of_diameter, s.skin_fraction);
+  s.accuracy = std::move(c);
+}
+
 }  // namespace
 
 SceneSpec read_scene_text(const std::string& text, const std::string& name) {
@@ -780,22 +836,31 @@ SceneSpec read_scene_text(const std::string& text, const std::string& name) {
     }
   }
   (void)nm;
-  if (auto ts = root.object("time_step", true)) {
+  // With an error budget the time step, mass scaling and skin may come from the accuracy rules.
+  const bool has_accuracy = root.has("accuracy");
+  AccuracyFixed fixed;
+  bool explicit_dt_s = false, explicit_skin_m = false;
+  if (auto ts = root.object("time_step", !has_accuracy)) {
     if (ts->has("dt_s") == ts->has("fraction_of_critical"))
       d.error(ts->path(), "give exactly one of \"dt_s\" and \"fraction_of_critical\"");
     s.dt = ts->has("dt_s") ? ts->number("dt_s", 0, 1, std::nullopt, true, "s") : 0.0;
     s.dt_fraction = ts->has("fraction_of_critical") ? ts->number("fraction_of_critical", 0, 10, std::nullopt, true) : 0.0;
+    if (ts->has("fraction_of_critical")) fixed.fraction_of_critical = s.dt_fraction;
+    explicit_dt_s = ts->has("dt_s");
     s.allow_large_time_step = ts->boolean("allow_large_time_step", false);
     s.impact_speed = ts->number("expected_impact_speed_m_s", 0, 1e4, 0.0, false, "m/s");
     ts->finish();
   }
   if (auto ms = root.object("mass_scaling")) {
     s.mass_scale = ms->number("factor", 1, 1e8, 1.0);
+    if (ms->has("factor")) fixed.mass_scaling_factor = s.mass_scale;
     ms->finish();
   }
   if (auto nb = root.object("neighbor")) {
     s.skin = nb->number("skin_m", 0, 1, 0.0, false, "m");
     s.skin_fraction = nb->number("skin_fraction_of_diameter", 0, 10, 0.2, true);
+    if (nb->has("skin_fraction_of_diameter")) fixed.skin_fraction_of_diameter = s.skin_fraction;
+    explicit_skin_m = nb->has("skin_m");
     nb->finish();
   }
   if (auto mo = root.object("monitor")) {
@@ -830,6 +895,8 @@ SceneSpec read_scene_text(const std::string& text, const std::string& name) {
   if (s.type == "die_pressing") {
     if (auto dp = root.object("die_pressing", true)) s.die_pressing = read_die_pressing(*dp, s);
   }
+  if (auto acc = root.object("accuracy"))
+    if (d.errors.empty()) read_accuracy(*acc, s, fixed, explicit_dt_s, explicit_skin_m);
   for (const GranuleSpec* g : generated_granules(s))
     for (const auto& c : g->components)
       if (c.material < int(s.swollen.size()) && s.swollen[c.material])

@@ -337,6 +337,35 @@ BuiltScene build_scene(const SceneSpec& spec, std::unique_ptr<SceneController> c
   return b;
 }
 
+namespace {
+
+std::string percent(double x) {
+  std::ostringstream o;
+  o << std::setprecision(3) << 100 * x << " %";
+  return o.str();
+}
+
+// What the error budget chose, what it predicts (measured on the benchmark bed), what the scene kept.
+void describe_accuracy(const SceneSpec::AccuracyChoice& a, std::ostream& out) {
+  const AccuracySetting& p = a.pick.setting;
+  out << "accuracy     budget: stress-strain error <= " << (a.budget.stress_rel_error ? percent(*a.budget.stress_rel_error) : "any")
+      << ", green density error <= " << (a.budget.density_rel_error ? percent(*a.budget.density_rel_error) : "any") << " (rules "
+      << a.rules_file << ", measured on " << a.measured_on << ")\n";
+  out << std::setprecision(6) << "             chosen: mass scaling " << p.mass_scaling_factor << ", time step " << p.fraction_of_critical
+      << " of the limit, skin " << p.skin_fraction_of_diameter << " of the largest diameter, measured at " << p.punch_speed_m_s
+      << " m/s\n";
+  for (const auto& k : a.applied) out << "             set by the budget: " << k << "\n";
+  for (const auto& k : a.explicit_) out << "             explicit in the scene (wins over the budget): " << k << "\n";
+  out << "             predicted: stress-strain error " << percent(p.stress_rel_error) << " (over " << 100 * a.window_lo << "-"
+      << 100 * a.window_hi << " % strain), green density error "
+      << percent(p.density_rel_error) << "; cost " << percent(p.wall_s / a.reference_wall_s) << " of the finest setting's wall time ("
+      << std::setprecision(3) << p.wall_s << " s against " << a.reference_wall_s << " s, " << p.steps << " steps against "
+      << a.reference_steps << ", on the benchmark bed)\n";
+  for (const auto& n : a.pick.notes) out << (a.pick.within_budget ? "note: accuracy: " : "warning: accuracy: ") << n << "\n";
+}
+
+}  // namespace
+
 void describe(const SceneSpec& spec, const BuiltScene& b, std::ostream& out, const CostModel& est) {
   const System& s = b.sys;
   out << "scene        " << spec.file << " (" << spec.type << ")\n";
@@ -372,6 +401,7 @@ void describe(const SceneSpec& spec, const BuiltScene& b, std::ostream& out, con
   out << "estimate     about " << hms(secs) << " on " << omp_get_max_threads() << " threads (cost model: "
       << est.particle_steps_per_s << " particle-steps/s" << (s.bonds.size() > 0 ? ", " : "")
       << (s.bonds.size() > 0 ? std::to_string(long(est.bond_updates_per_s)) + " bond-updates/s" : "") << ")\n";
+  if (spec.accuracy) describe_accuracy(*spec.accuracy, out);
   for (const auto& w : b.warnings) out << w << "\n";
 }
 

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "core/AccuracyRules.hpp"
 #include "core/Wall.hpp"
 #include "core/Clumps.hpp"
 #include "generators/BondGenerator.hpp"
@@ -188,6 +189,18 @@ struct SceneSpec {
 
   double skin = 0;           // [m] (0: from skin_fraction)
   double skin_fraction = 0.2;  // of the largest particle diameter
+
+  // "accuracy": an error budget met by the cheapest measured setting (core/AccuracyRules.hpp);
+  // the knobs it set are already in mass_scale, dt_fraction and skin_fraction.
+  struct AccuracyChoice {
+    AccuracyBudget budget;
+    AccuracyPick pick;
+    std::string rules_file, measured_on;
+    double reference_wall_s = 0, reference_steps = 0, window_lo = 0, window_hi = 0;
+    std::vector<std::string> applied;   // the knobs the budget set ("/mass_scaling/factor = 400")
+    std::vector<std::string> explicit_;  // the knobs the scene set itself, which win
+  };
+  std::optional<AccuracyChoice> accuracy;
 
   double stop_time = 0;    // generic scenes: simulated time [s]
 
