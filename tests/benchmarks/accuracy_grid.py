@@ -143,7 +143,7 @@ def main():
         w = csv.writer(f)
         w.writerow([names.get(c, c) for c in cols])
         for r in rows:
-            w.writerow([f"{r[c]:.6g}" if isinstance(r[c], float) else r[c] for c in cols])
+            w.writerow([(f"{r[c]:.0f}" if c == "steps" else f"{r[c]:.6g}") if isinstance(r[c], float) else r[c] for c in cols])
     plot(measured, chosen, os.path.join(ROOT, "scenes", "porcelain", "accuracy_pareto.png"))
 
     import h5py
