@@ -46,7 +46,7 @@ struct AccuracyFixed {
 
 struct AccuracyPick {
   AccuracySetting setting;       // the cheapest measured setting within budget (see notes)
-  bool within_budget = true;     // false only when explicit settings force one outside it
+  bool within_budget = true;     // false when explicit settings leave none within it: then the nearest
   double measured_speed_m_s = 0;  // the punch speed its row was measured at
   std::vector<std::string> notes;  // explicit settings kept, knobs not measured, speed used
 };
