@@ -301,11 +301,20 @@ Points read_csv_points(const std::string& file, const std::string& xc, const std
   const auto [cy, ny] = find(yc);
   pts.x_name = nx;
   pts.y_name = ny;
+  // A sweep's sweep.csv: runs that failed (exit_code not 0) have empty result cells; skip them, as
+  // the sweep.h5 reader does.
+  std::size_t cexit = head.size();
+  for (std::size_t c = 0; c < head.size(); ++c)
+    if (head[c] == "exit_code") cexit = c;
   int row = 1;
   while (std::getline(in, line)) {
     ++row;
     if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
     const std::vector<std::string> cells = split_csv(line);
+    if (cexit < cells.size() && cells[cexit] != "0") {
+      ++pts.skipped;
+      continue;
+    }
     auto number = [&](std::size_t c) {
       if (c >= cells.size())
         throw std::invalid_argument(file + ": line " + std::to_string(row) + " has " + std::to_string(cells.size()) +

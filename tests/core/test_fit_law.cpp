@@ -153,6 +153,14 @@ TEST_CASE("Points from a CSV: columns by name or alias, a bad cell is named by l
   CHECK_THROWS_WITH(read_points(dir + "/bad.csv", "w", "rho"), Contains("line 3") && Contains("rho") && Contains("abc"));
   CHECK_THROWS_WITH(read_points(dir + "/bad.csv", "w", "density"), Contains("no column \"density\"") && Contains("found: w, rho"));
   CHECK_THROWS_WITH(read_points(dir + "/missing.csv", "w", "rho"), Contains("cannot open"));
+  // A sweep.csv: a failed run's row (exit_code 3, empty result cells) is skipped and counted.
+  {
+    std::ofstream f3(dir + "/sweep.csv");
+    f3 << "run,/w,exit_code,rho\n0,1,0,1.7\n1,2,3,\n2,3,0,1.9\n";
+  }
+  const Points s = read_points(dir + "/sweep.csv", "/w", "rho");
+  CHECK(s.x == std::vector<double>{1, 3});
+  CHECK(s.skipped == 1);
 }
 
 TEST_CASE("granupress fit-law on a CSV: exit 0 and a fit JSON, bad input: exit 2 naming the problem", "[fit][cli]") {
