@@ -13,7 +13,7 @@ command -v liggghts >/dev/null || { echo "compare_liggghts.sh: install the Debia
 declare -A t
 for procs in 1 2; do
   for r in $(seq "$rounds"); do
-    g=$("$gp" bench --repeats 1 --steps "$steps" --threads "$procs" --bed "$bed_csv" | grep '^granupress')
+    g=$("$gp" bench --what contacts --repeats 1 --steps "$steps" --threads "$procs" --bed "$bed_csv" | grep '^granupress')
     l=$("$root/tests/benchmarks/liggghts/run_liggghts.sh" "$bed_data" "$steps" "$procs" 2>/dev/null)
     t[gp_$procs]+="$(sed -E 's/.*median_seconds=([0-9.e+-]+).*/\1/' <<<"$g") "
     t[lg_$procs]+="$(sed -E 's/.*seconds=([0-9.e+-]+) .*/\1/' <<<"$l") "

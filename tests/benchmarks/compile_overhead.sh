@@ -15,8 +15,8 @@ bed="$build/bench_bed_20000.csv"
 "$build/granupress" bench --repeats 1 --steps 10 --threads 1 --bed "$bed" >/dev/null   # settles and caches the bed once
 with="" without=""
 for r in $(seq "$rounds"); do
-  a=$("$build/granupress" bench --repeats 1 --steps "$steps" --threads "$threads" --bed "$bed" | grep '^granupress')
-  b=$("$nob/granupress" bench --repeats 1 --steps "$steps" --threads "$threads" --bed "$bed" | grep '^granupress')
+  a=$("$build/granupress" bench --what contacts --repeats 1 --steps "$steps" --threads "$threads" --bed "$bed" | grep '^granupress')
+  b=$("$nob/granupress" bench --what contacts --repeats 1 --steps "$steps" --threads "$threads" --bed "$bed" | grep '^granupress')
   with+="$(sed -E 's/.*median_seconds=([0-9.e+-]+).*/\1/' <<<"$a") "
   without+="$(sed -E 's/.*median_seconds=([0-9.e+-]+).*/\1/' <<<"$b") "
   echo "round $r: with bonds compiled in: $a"
@@ -24,6 +24,8 @@ for r in $(seq "$rounds"); do
 done
 median() { tr ' ' '\n' | grep -v '^$' | sort -g | awk '{a[NR]=$1} END {print a[int((NR+1)/2)]}'; }
 w=$(median <<<"$with"); o=$(median <<<"$without")
-awk -v w="$w" -v o="$o" -v n="$rounds" -v t="$threads" 'BEGIN {
-  printf "threads=%d rounds=%d  median with bonds compiled in %.3f s, compiled out %.3f s: the normal build takes %+.1f %%\n",
-    t, n, w, o, 100 * (w / o - 1) }'
+# The ratio of each round's pair too: the two runs of a round share the machine's state of the moment.
+r=$(paste <(tr ' ' '\n' <<<"$with" | grep -v '^$') <(tr ' ' '\n' <<<"$without" | grep -v '^$') | awk '{print $1 / $2}' | median)
+awk -v w="$w" -v o="$o" -v r="$r" -v n="$rounds" -v t="$threads" 'BEGIN {
+  printf "threads=%d rounds=%d  median with bonds compiled in %.3f s, compiled out %.3f s: the normal build takes %+.1f %% (median of the rounds'"'"' ratios: %+.1f %%)\n",
+    t, n, w, o, 100 * (w / o - 1), 100 * (r - 1) }'
