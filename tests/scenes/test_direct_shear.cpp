@@ -51,6 +51,31 @@ RunOutcome run(const json& j, const std::string& name) {
   return r;
 }
 
+// What both cells must show for frictionless (smooth) and mu = 0.5 (rough) grains: tau/sigma at the
+// reading below 0.3 and below half the rough one, the rough one in 0.3-0.9; the servo held sigma
+// within 5 % on average while shearing, without a timeout; and the sideways force on the lower ring
+// (its rim, the base) balances the one the upper parts take within 10 % of the shear force averaged
+// over the shear phase (the grains' momentum changes little). `length`: the cell's D or L [m].
+void check_friction_contrast(const RunOutcome& smooth, const RunOutcome& rough, double length) {
+  const double r0 = smooth.summary.at("stress_ratio_at_reading"), r5 = rough.summary.at("stress_ratio_at_reading");
+  CHECK(r0 > 0);
+  CHECK(r0 < 0.3);
+  CHECK(r0 < 0.5 * r5);
+  CHECK(r5 > 0.3);
+  CHECK(r5 < 0.9);
+  for (const RunOutcome* r : {&smooth, &rough}) {
+    CHECK(std::abs(r->summary.at("servo_normal_stress_deviation_mean")) < 0.05);
+    CHECK(r->summary.at("servo_timeouts") == 0);
+  }
+  double f_up = 0, f_low = 0;
+  int n = 0;
+  for (const auto& row : rough.rows)
+    if (row[1] == 4 && row[2] > 0.01 * length) { f_up += row[3]; f_low += row[7]; ++n; }
+  REQUIRE(n > 10);
+  INFO("mean shear force " << f_up / n << " N, lower reaction " << f_low / n << " N");
+  CHECK(std::abs(f_low / n - f_up / n) < 0.1 * std::abs(f_up / n));
+}
+
 }  // namespace
 
 TEST_CASE("Shear cell walls: rings open outside, rims are thin annuli", "[scene][shear]") {
@@ -86,35 +111,14 @@ TEST_CASE("Shear cell walls: rings open outside, rims are thin annuli", "[scene]
 TEST_CASE("Direct shear: frictionless spheres shear far more easily than mu = 0.5 spheres, and the servo holds sigma",
           "[scene][shear]") {
   const RunOutcome smooth = run(scene(0.0), "mu0"), rough = run(scene(0.5), "mu5");
-  const double r0 = smooth.summary.at("stress_ratio_at_reading"), r5 = rough.summary.at("stress_ratio_at_reading");
-  WARN("direct shear: tau/sigma at dl/D = 0.05: mu = 0: " << r0 << " (" << smooth.summary.at("mobilised_friction_angle_deg")
-                                                          << " deg), mu = 0.5: " << r5 << " ("
-                                                          << rough.summary.at("mobilised_friction_angle_deg") << " deg)");
+  WARN("direct shear: friction angle at dl/D = 0.05: mu = 0: " << smooth.summary.at("mobilised_friction_angle_deg")
+                                                              << " deg, mu = 0.5: " << rough.summary.at("mobilised_friction_angle_deg") << " deg");
   // Frictionless sphere packings shear at tau/sigma of about 0.1-0.2 (friction angle 5-11 degrees,
   // from dilatancy alone); with mu = 0.5 dense packings reach 0.45-0.65 at the peak (friction angle
-  // 24-33 degrees, e.g. Thornton 2000). Allowed: the frictionless ratio below 0.3 and below half the
-  // frictional one, the frictional one in 0.3-0.9 (a small cell of loose-poured grains).
-  CHECK(r0 > 0);
-  CHECK(r0 < 0.3);
-  CHECK(r0 < 0.5 * r5);
-  CHECK(r5 > 0.3);
-  CHECK(r5 < 0.9);
-  for (const RunOutcome* r : {&smooth, &rough}) {
-    // The servo held the lid at 10 kPa within 5 % on average while the ring moved.
-    CHECK(std::abs(r->summary.at("servo_normal_stress_deviation_mean")) < 0.05);
-    CHECK(r->summary.at("servo_timeouts") == 0);
+  // 24-33 degrees, e.g. Thornton 2000). The limits allow for a small cell of loose-poured grains.
+  check_friction_contrast(smooth, rough, 0.012);
+  for (const RunOutcome* r : {&smooth, &rough})
     CHECK(r->summary.at("peak_shear_stress_Pa") >= r->summary.at("shear_stress_at_reading_Pa") - 1e-9);
-  }
-  // Force balance while shearing: the sideways force on the lower ring, rim and base balances the
-  // one the upper parts take (the grains' momentum changes little), within 10 % of the shear force
-  // averaged over the shear phase.
-  double f_up = 0, f_low = 0;
-  int n = 0;
-  for (const auto& row : rough.rows)
-    if (row[1] == 4 && row[2] > 0.01 * 0.012) { f_up += row[3]; f_low += row[7]; ++n; }
-  REQUIRE(n > 10);
-  INFO("mean shear force " << f_up / n << " N, lower reaction " << f_low / n << " N");
-  CHECK(std::abs(f_low / n - f_up / n) < 0.1 * std::abs(f_up / n));
 }
 
 namespace {
@@ -187,27 +191,14 @@ TEST_CASE("Box shear cell walls: side plates, corners only inside the other box,
 TEST_CASE("Direct shear in the 2D box (plane strain): frictionless discs shear far more easily than mu = 0.5 discs",
           "[scene][shear]") {
   const RunOutcome smooth = run(box_scene(0.0), "box_mu0"), rough = run(box_scene(0.5), "box_mu5");
-  const double r0 = smooth.summary.at("stress_ratio_at_reading"), r5 = rough.summary.at("stress_ratio_at_reading");
-  WARN("2D box shear: tau/sigma at dl/L = 0.05: mu = 0: " << r0 << ", mu = 0.5: " << r5 << "; porosity (2D) "
+  WARN("2D box shear: tau/sigma at dl/L = 0.05: mu = 0: " << smooth.summary.at("stress_ratio_at_reading") << ", mu = 0.5: "
+                                                           << rough.summary.at("stress_ratio_at_reading") << "; porosity (2D) "
                                                            << rough.summary.at("porosity_consolidated"));
   // Frictionless discs: tau/sigma about 0.1-0.25 from dilatancy alone; mu = 0.5 discs 0.35-0.7.
-  CHECK(r0 > 0);
-  CHECK(r0 < 0.3);
-  CHECK(r0 < 0.5 * r5);
-  CHECK(r5 > 0.3);
-  CHECK(r5 < 0.9);
+  check_friction_contrast(smooth, rough, 0.01);
   for (const RunOutcome* r : {&smooth, &rough}) {
-    CHECK(std::abs(r->summary.at("servo_normal_stress_deviation_mean")) < 0.05);
-    CHECK(r->summary.at("servo_timeouts") == 0);
     // The 2D porosity of a poured and consolidated polydisperse disc packing: 0.1-0.3.
     CHECK(r->summary.at("porosity_consolidated") > 0.1);
     CHECK(r->summary.at("porosity_consolidated") < 0.3);
   }
-  double f_up = 0, f_low = 0;
-  int n = 0;
-  for (const auto& row : rough.rows)
-    if (row[1] == 4 && row[2] > 0.01 * 0.01) { f_up += row[3]; f_low += row[7]; ++n; }
-  REQUIRE(n > 10);
-  INFO("mean shear force " << f_up / n << " N, lower reaction " << f_low / n << " N");
-  CHECK(std::abs(f_low / n - f_up / n) < 0.1 * std::abs(f_up / n));
 }
