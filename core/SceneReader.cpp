@@ -446,7 +446,7 @@ void add_ring_cell(JsonObject& o, const Wall& proto, const Vec3& c, SceneSpec& s
   const double rim = o.number("rim_width_m", 0, kInf, 0.15 * d, true, "m");
   const double clearance = o.number("lid_clearance_m", 0, 0.5 * d, 0.0, false, "m");
   o.finish();
-  s.shear_cells.push_back({proto.name, false, d, d});
+  s.shear_cells.push_back({proto.name, false, d, 0.25 * 3.14159265358979323846 * d * d});
   const double r = 0.5 * d, z1 = c.z + h1;
   auto part = [&](const char* name, Wall::Type type, Vec3 point, Vec3 normal) {
     Wall w = proto;
@@ -501,7 +501,7 @@ void add_box_cell(JsonObject& o, const Wall& proto, const Vec3& c, SceneSpec& s)
   const double rim = o.number("rim_width_m", 0, kInf, 0.15 * L, true, "m");
   const double clearance = o.number("lid_clearance_m", 0, 0.5 * std::min(L, D), 0.0, false, "m");
   o.finish();
-  s.shear_cells.push_back({proto.name, true, L, D});
+  s.shear_cells.push_back({proto.name, true, L, L * D});
   const bool planar = s.plane_strain;  // the grains stay on y = base_center y: no front and back
   const double z1 = c.z + h1, top = z1 + h2 + hf;
   const Vec3 ex{1, 0, 0}, ey{0, 1, 0}, ez{0, 0, 1};
@@ -765,7 +765,7 @@ DirectShearSpec read_direct_shear(JsonObject& o, const SceneSpec& s) {
       found = true;
       c.box = cell.box;
       c.cell_length = cell.length;
-      c.cell_area = cell.box ? cell.length * cell.depth : 0.25 * 3.14159265358979323846 * cell.length * cell.length;
+      c.cell_area = cell.area;
     }
   if (!found && !c.cell.empty()) o.diag().error(o.path() + "/cell_wall", "\"" + c.cell + "\" is not a wall of type \"shear_cell\"");
   read_settle(o, c.settle, true);

@@ -175,11 +175,12 @@ struct SceneSpec {
 
   std::vector<Wall> walls;
   // Shear cells (walls of type "shear_cell"): a cylindrical cell's diameter, or a box's length
-  // along the shear (x) and depth (y); the direct_shear scene takes its area from them.
+  // along the shear (x), and the cross-section the stresses are forces over.
   struct ShearCell {
     std::string name;
     bool box = false;
-    double length = 0, depth = 0;  // [m]
+    double length = 0;  // [m]
+    double area = 0;    // pi D^2 / 4, or a box's length x depth [m^2]
   };
   std::vector<ShearCell> shear_cells;
 

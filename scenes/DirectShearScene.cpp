@@ -46,7 +46,7 @@ void DirectShearScene::start(System& s) {
   for (int w : parts(s, c_.cell + "/lower_rim", c_.box)) lower_.push_back(w);
   upper_ = parts(s, c_.cell + "/upper_ring", c_.box);
   for (int w : parts(s, c_.cell + "/upper_rim", c_.box)) upper_.push_back(w);
-  diameter_ = c_.cell_length;
+  length_ = c_.cell_length;
   area_ = c_.cell_area;
   base_z_ = s.walls[base_].point.z;
   ring_x0_ = s.walls[upper_[0]].point.x;
@@ -58,7 +58,7 @@ void DirectShearScene::start(System& s) {
   if (s.walls[lid_].point.z < top)
     throw SceneError("direct_shear: the lid (the top of the filling ring) is at z = " + std::to_string(s.walls[lid_].point.z) +
                      " m, below the top of the particles (" + std::to_string(top) + " m): raise \"filling_height_m\"\n");
-  const double travel = c_.preshear_displacement + c_.max_displacement_fraction * diameter_;
+  const double travel = c_.preshear_displacement + c_.max_displacement_fraction * length_;
   est_total_ = c_.settle.max_time + 2 * c_.hold_time + travel / c_.shear_speed;
 }
 
@@ -71,7 +71,7 @@ double DirectShearScene::shear_force(const System& s) const {
 }
 
 double DirectShearScene::porosity(const System& s, double h) const {
-  return planar_ ? 1 - solid_area_ / (diameter_ * h) : 1 - s.solid_volume / (area_ * h);
+  return planar_ ? 1 - solid_area_ / (length_ * h) : 1 - s.solid_volume / (area_ * h);
 }
 
 double DirectShearScene::shear_displacement(const System& s) const {
@@ -102,7 +102,7 @@ void DirectShearScene::servo_lid(System& s, double stress, double vx) {
   st.gain = c_.servo_gain;
   st.force = stress * area_;
   st.integral_time = c_.servo_integral_time >= 0 ? c_.servo_integral_time
-                                                 : 0.05 * c_.max_displacement_fraction * diameter_ / c_.shear_speed;
+                                                 : 0.05 * c_.max_displacement_fraction * length_ / c_.shear_speed;
   st.label = "servo";
   restart_motion(s.walls[lid_], {st});
   held_since_ = -1;
@@ -203,14 +203,14 @@ bool DirectShearScene::after_step(System& s) {
       bin_tau_ += shear_force(s) / area_;
       bin_sigma_ += normal_stress(s);
       ++bin_n_;
-      if (d_.empty() || d - d_.back() >= 1e-4 * diameter_) {
+      if (d_.empty() || d - d_.back() >= 1e-4 * length_) {
         d_.push_back(d);
         tau_.push_back(bin_tau_ / bin_n_);
         sigma_.push_back(bin_sigma_ / bin_n_);
         bin_tau_ = bin_sigma_ = 0;
         bin_n_ = 0;
       }
-      if (d < c_.max_displacement_fraction * diameter_) return false;
+      if (d < c_.max_displacement_fraction * length_) return false;
       move_rings(s, 0);
       restart_motion(s.walls[lid_], {});
       phase_ = Phase::Done;
@@ -222,7 +222,7 @@ bool DirectShearScene::after_step(System& s) {
 }
 
 double DirectShearScene::progress(const System& s) const {
-  const double travel = c_.max_displacement_fraction * diameter_;
+  const double travel = c_.max_displacement_fraction * length_;
   switch (phase_) {
     case Phase::Settle: return 0.3 * std::min(1.0, s.time / std::max(c_.settle.max_time, 1e-30));
     case Phase::Consolidate: return 0.35;
@@ -247,7 +247,7 @@ std::string DirectShearScene::phase() const {
 }
 
 void DirectShearScene::summary(const System& s, std::map<std::string, double>& values, std::ostream& out) const {
-  const double read = c_.reading_fraction * diameter_, w = c_.reading_window_fraction * diameter_;
+  const double read = c_.reading_fraction * length_, w = c_.reading_window_fraction * length_;
   double tau_read, tau_sd, sigma_read, sigma_sd;
   window_stats(d_, tau_, read - w, read + w, tau_read, tau_sd);
   window_stats(d_, sigma_, read - w, read + w, sigma_read, sigma_sd);

@@ -51,7 +51,7 @@ class DirectShearScene final : public SceneController {
   bool planar_ = false;
   double solid_area_ = 0;  // plane strain: the discs' area [m^2]
   Vec3 gravity_;  // the scene's (settling may use more)
-  double area_ = 0, diameter_ = 0, base_z_ = 0, est_total_ = 0;
+  double area_ = 0, length_ = 0, base_z_ = 0, est_total_ = 0;  // length_: the cell's D, or a box's length
   double settle_time_ = 0, phase_start_ = 0, held_since_ = -1, ring_x0_ = 0, shear_x0_ = 0;
   double h_consolidated_ = 0, porosity_consolidated_ = 0;
   int servo_timeouts_ = 0;
