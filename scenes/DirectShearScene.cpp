@@ -196,7 +196,7 @@ bool DirectShearScene::after_step(System& s) {
     }
     case Phase::Shear: {
       // Every step goes into the bin's means: the lid and ring forces ring with the bed's elastic
-      // modes (a 2.5 kHz, +-12 % swing in the 2D chamber), and one value per bin aliases them
+      // modes (+-12 % in the 2D chamber), and one value per bin aliases them
       // (the first 2D runs read sigma 10 % low from single samples where the bin means agree with
       // the target within 1 %).
       const double d = shear_displacement(s);
