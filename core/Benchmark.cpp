@@ -10,6 +10,7 @@
 
 #include "core/ForceKernel.hpp"
 #include "core/Integrator.hpp"
+#include "core/MemoryBandwidth.hpp"
 #include "core/ParticleFile.hpp"
 #include "core/TimeStep.hpp"
 #include "core/BondKernel.hpp"
@@ -23,10 +24,21 @@ namespace {
 
 // The benchmark scene, identical to tests/benchmarks/liggghts/in.compress: spheres of 1 mm diameter,
 // E 1e8 Pa, nu 0.25, e 0.5, mu 0.5 (particles and walls), die radius 12.5 mm, dt 1e-6 s, skin 0.1 mm,
-// punch moving down at 0.05 m/s from the top of the bed.
+// punch moving down at 0.05 m/s from the top of the bed. The 20,000-sphere bed (the LIGGGHTS one)
+// is settled in a die of 12.5 mm; other counts in a die scaled by (N / 20000)^(1/3), so that every
+// bed has the same shape (height / diameter) and the cost per particle compares like with like.
 constexpr double kDieRadius = 0.0125, kRadius = 0.0005, kDensity = 2500, kSkin = 1e-4, kDt = 1e-6, kPunchSpeed = 0.05;
 
-System bench_system() {
+double settle_die_radius(long n) { return kDieRadius * std::cbrt(double(n) / 20000.0); }
+
+// The die a loaded bed was settled in: its outermost sphere touches it.
+double bed_die_radius(const Particles& p) {
+  double r = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) r = std::max(r, std::hypot(p.x[i].x, p.x[i].y) + p.r[i]);
+  return r;
+}
+
+System bench_system(double die_radius) {
   System s;
   s.materials = {Material{"bench", kDensity, 1e8, 0.25}};
   s.interactions.resize(1);
@@ -39,7 +51,7 @@ System bench_system() {
   die.name = "die";
   die.type = Wall::Type::Cylinder;
   die.normal = {0, 0, 1};
-  die.radius = kDieRadius;
+  die.radius = die_radius;
   floor.name = "floor";
   floor.type = Wall::Type::Plane;
   floor.normal = {0, 0, 1};
@@ -62,17 +74,18 @@ void settle_bed(System& s, long n, std::ostream& out) {
   ins.size.kind = SizeDistribution::Kind::Constant;
   ins.size.a = kRadius;
   ins.region.kind = InsertionRegion::Kind::Cylinder;
-  ins.region.radius = kDieRadius;
+  const double R = s.walls[0].radius;
+  ins.region.radius = R;
   ins.region.zmin = 0;
   const double solid = n * 4.0 / 3.0 * M_PI * std::pow(kRadius, 3);
-  ins.region.zmax = solid / 0.2 / (M_PI * kDieRadius * kDieRadius);
+  ins.region.zmax = solid / 0.2 / (M_PI * R * R);
   ins.seed = 2026;
   insert_random(ins, s.p);
   auto k = bench_kernel(s);
   s.dt = 0.2 * rayleigh_time_step(s);
   rebuild_neighbors(s);
   k->compute(s);
-  out << "bench: settling " << n << " spheres (dt " << s.dt << " s); this is done once and cached\n" << std::flush;
+  out << "bench: settling " << n << " spheres in a die of radius " << R * 1e3 << " mm (dt " << s.dt << " s); this is done once and cached\n" << std::flush;
   const auto t0 = std::chrono::steady_clock::now();
   for (;;) {
     step(s, *k);
@@ -88,8 +101,62 @@ void settle_bed(System& s, long n, std::ostream& out) {
 
 }  // namespace
 
-// Bond-updates per second: a granule of about 4,000 particles and 30,000 elastic-plastic bonds,
-// the bond loop alone (no contacts), particles vibrating slightly.
+// The bytes one bond update must move between memory and the core with the bond kernel as written
+// (core/BondKernel.cpp), each array element counted once per pass as in STREAM (no write-allocate):
+// the bond loop reads the bond's geometry and state and writes its state and three scratch vectors;
+// the gather loop reads the scratch vectors, the bond index and the bond's first particle; the
+// particle arrays (x, v, w read; f, t read and written; the index offsets; the benchmark's own
+// x += v dt) are shared by about ten bonds each and counted once per particle.
+double bond_update_bytes(const System& s) {
+  const BondList& b = s.bonds;
+  const double vec = sizeof(Vec3), dbl = sizeof(double), idx = sizeof(int);
+  const double bond_read = 2 * idx + 2 * dbl + idx + sizeof(unsigned char)  // i, j, diameter, length0, material, broken
+                           + 4 * vec + dbl;                                 // normal, tangential, torsion, bending, plastic strain
+  const double bond_write = 4 * vec + dbl;
+  const double scratch = 3 * vec /* written */ + 3 * vec /* read back */;
+  const double gather = 2 * idx /* BondIndex::bond */ + idx /* b.i */;
+  const double per_particle = 3 * vec + 2 * 2 * vec + idx + 3 * vec;
+  return bond_read + bond_write + scratch + gather + per_particle * double(s.p.size()) / double(b.size());
+}
+
+// One set of bonds timed with each thread count; `steps` bond loops per repeat.
+void time_bonds(const System& s, const char* label, long steps, int repeats, const std::vector<int>& threads,
+                std::ostream& out) {
+  const double bytes = bond_update_bytes(s);
+  for (int nt : threads) {
+    omp_set_num_threads(nt);
+    std::vector<double> secs;
+    for (int rep = 0; rep < repeats; ++rep) {
+      System q = s;
+      auto k = make_bond_kernel("elastic_plastic");
+      q.p.f.assign(q.p.size(), Vec3{});
+      k->compute(q);
+      const auto t0 = std::chrono::steady_clock::now();
+      for (long i = 0; i < steps; ++i) {
+        const int n = int(q.p.size());
+#pragma omp parallel for schedule(static)
+        for (int p = 0; p < n; ++p) q.p.x[p] += q.p.v[p] * q.dt;  // move a little
+        k->compute(q);
+      }
+      secs.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    }
+    std::sort(secs.begin(), secs.end());
+    const double med = secs[secs.size() / 2];
+    const double ups = double(s.bonds.size()) * steps / med;
+    const BandwidthResult bw = measure_memory_bandwidth();
+    out << "granupress-bonds set=" << label << " particles=" << s.p.size() << " bonds=" << s.bonds.size()
+        << " steps=" << steps << " threads=" << nt << " median_seconds=" << med << " bond_updates_per_s=" << ups
+        << " bytes_per_update=" << bytes << " bond_bytes_per_s=" << ups * bytes
+        << " stream_triad_bytes_per_s=" << bw.triad_bytes_per_s
+        << " fraction_of_bandwidth=" << ups * bytes / bw.triad_bytes_per_s << "\n"
+        << std::flush;
+  }
+}
+
+// Bond-updates per second: a granule of about 4,000 particles and 20,000 elastic-plastic bonds,
+// the bond loop alone (no contacts), particles vibrating slightly. The granule's state (3 MB) stays
+// in cache; `bond_copies` copies of it side by side (50: a million bonds, 140 MB) do not, and
+// measure the bond loop against the memory bandwidth.
 void bond_benchmark(const BenchOptions& o, const std::vector<int>& threads, std::ostream& out) {
   System s;
   s.materials = {Material{"m", 2600, 7e10, 0.2}};
@@ -114,27 +181,28 @@ void bond_benchmark(const BenchOptions& o, const std::vector<int>& threads, std:
   std::uint64_t st = 12345;
   auto u = [&] { st = st * 6364136223846793005ULL + 1442695040888963407ULL; return double(st >> 11) / 9007199254740992.0 - 0.5; };
   for (std::size_t i = 0; i < s.p.size(); ++i) { s.p.v[i] = {u() * 1e-3, u() * 1e-3, u() * 1e-3}; s.p.w[i] = {u(), u(), u()}; }
-  for (int nt : threads) {
-    omp_set_num_threads(nt);
-    std::vector<double> secs;
-    for (int rep = 0; rep < o.repeats; ++rep) {
-      System q = s;
-      auto k = make_bond_kernel("elastic_plastic");
-      q.p.f.assign(q.p.size(), Vec3{});
-      k->compute(q);
-      const auto t0 = std::chrono::steady_clock::now();
-      for (long i = 0; i < o.steps; ++i) {
-        for (std::size_t p = 0; p < q.p.size(); ++p) q.p.x[p] += q.p.v[p] * q.dt;  // move a little
-        k->compute(q);
-      }
-      secs.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  time_bonds(s, "granule", o.steps, o.repeats, threads, out);
+  if (o.bond_copies < 2) return;
+
+  System big;
+  big.materials = s.materials;
+  big.bond_materials = s.bond_materials;
+  big.dt = s.dt;
+  const int np = int(s.p.size());
+  for (int c = 0; c < o.bond_copies; ++c) {
+    const Vec3 shift{600e-6 * (c % 8), 600e-6 * ((c / 8) % 8), 600e-6 * (c / 64)};
+    for (int i = 0; i < np; ++i) {
+      big.p.add(s.p.x[i] + shift, s.p.r[i], 2600, 0, s.p.v[i]);
+      big.p.w.back() = s.p.w[i];
     }
-    std::sort(secs.begin(), secs.end());
-    const double med = secs[secs.size() / 2];
-    out << "granupress-bonds particles=" << s.p.size() << " bonds=" << s.bonds.size() << " steps=" << o.steps
-        << " threads=" << nt << " median_seconds=" << med << " bond_updates_per_s=" << double(s.bonds.size()) * o.steps / med
-        << "\n";
+    for (std::size_t k = 0; k < s.bonds.size(); ++k)
+      big.bonds.add(s.bonds.i[k] + c * np, s.bonds.j[k] + c * np, s.bonds.diameter[k], s.bonds.length0[k]);
   }
+  big.p.shrink_to_fit();
+  big.bonds.shrink_to_fit();
+  // The same number of bond updates per repeat as the granule's.
+  const long steps = std::max(10L, o.steps / o.bond_copies);
+  time_bonds(big, "copies", steps, o.repeats, threads, out);
 }
 
 int run_benchmark(const BenchOptions& o, std::ostream& out) {
@@ -143,13 +211,32 @@ int run_benchmark(const BenchOptions& o, std::ostream& out) {
     threads.push_back(1);
     if (omp_get_num_procs() > 1) threads.push_back(omp_get_num_procs());
   }
+  if (o.what == "stream" || o.what == "all") {
+    for (int nt : threads) {
+      omp_set_num_threads(nt);
+      const BandwidthResult bw = measure_memory_bandwidth();
+      out << "stream threads=" << nt << " copy_bytes_per_s=" << bw.copy_bytes_per_s
+          << " triad_bytes_per_s=" << bw.triad_bytes_per_s << " (3 arrays of 80 MB, best of 7)\n" << std::flush;
+    }
+  }
+  if (o.what == "stream") return 0;
   if (o.what == "bonds" || o.what == "all") bond_benchmark(o, threads, out);
   if (o.what == "bonds") return 0;
-  System base = bench_system();
+  System base;
   if (std::filesystem::exists(o.bed_cache)) {
-    read_particle_csv(o.bed_cache, kDensity, 0, base.p);
-    out << "bench: bed loaded from " << o.bed_cache << " (" << base.p.size() << " spheres)\n";
+    Particles bed;
+    read_particle_csv(o.bed_cache, kDensity, 0, bed);
+    // The die it was settled in: the rule's, unless the bed was settled in another die (an older
+    // bench's fixed 12.5 mm), which its outermost sphere shows.
+    double R = settle_die_radius(long(bed.size()));
+    const double extent = bed_die_radius(bed);
+    if (std::abs(extent - R) > 0.01 * R) R = extent;
+    base = bench_system(R);
+    base.p = std::move(bed);
+    out << "bench: bed loaded from " << o.bed_cache << " (" << base.p.size() << " spheres, die radius " << R * 1e3
+        << " mm)\n";
   } else {
+    base = bench_system(settle_die_radius(o.particles));
     settle_bed(base, o.particles, out);
     base.p.v.assign(base.p.size(), Vec3{});
     base.p.w.assign(base.p.size(), Vec3{});
@@ -158,6 +245,7 @@ int run_benchmark(const BenchOptions& o, std::ostream& out) {
     write_particle_csv(o.bed_cache, base.p);
     out << "bench: bed saved to " << o.bed_cache << "\n";
   }
+  const double die_area = M_PI * base.walls[0].radius * base.walls[0].radius;
   if (!o.lammps_data.empty()) {
     write_lammps_data(o.lammps_data, base.p, {kDensity});
     out << "bench: LIGGGHTS data file " << o.lammps_data << "\n";
@@ -205,7 +293,7 @@ int run_benchmark(const BenchOptions& o, std::ostream& out) {
       if (rep == 0)
         out << "  (" << s.search.rebuilds - rebuilds0 << " neighbour rebuilds in " << o.steps << " steps, "
             << s.pairs.cross_pair.size() << " of " << s.pairs.size() << " pairs cross thread blocks, punch stress "
-            << s.walls.back().normal_force / (M_PI * kDieRadius * kDieRadius) << " Pa at the end)\n";
+            << s.walls.back().normal_force / die_area << " Pa at the end)\n";
     }
     std::sort(secs.begin(), secs.end());
     const double med = secs[secs.size() / 2];

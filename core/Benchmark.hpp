@@ -13,7 +13,8 @@ struct BenchOptions {
   std::string bed_cache = "build/bench_bed_20000.csv";
   std::string lammps_data;
   std::vector<int> thread_counts;
-  std::string what = "all";  // "contacts", "bonds" or "all"
+  std::string what = "all";  // "contacts", "bonds", "stream" or "all"
+  int bond_copies = 50;       // copies of the granule in the out-of-cache bond set (0 or 1: none)
 };
 
 int run_benchmark(const BenchOptions& o, std::ostream& out);

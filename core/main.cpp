@@ -94,8 +94,9 @@ int main(int argc, char** argv) {
   bench->add_option("--repeats", bo.repeats, "Repeats (the median is reported)")->capture_default_str();
   bench->add_option("--bed", bo.bed_cache, "Settled bed CSV: loaded if it exists, else created and saved there")->capture_default_str();
   bench->add_option("--lammps-data", bo.lammps_data, "Also write the settled bed as a LIGGGHTS data file");
+  bench->add_option("--bond-copies", bo.bond_copies, "Granule copies in the out-of-cache bond set (0: none)")->capture_default_str()->check(CLI::Range(0, 1000));
   bench->add_option("--threads", bo.thread_counts, "Thread counts to time (default: 1 and all)");
-  bench->add_option("--what", bo.what, "contacts, bonds or all")->check(CLI::IsMember({"contacts", "bonds", "all"}))->capture_default_str();
+  bench->add_option("--what", bo.what, "contacts, bonds, stream (memory bandwidth) or all")->check(CLI::IsMember({"contacts", "bonds", "stream", "all"}))->capture_default_str();
 
   gp::FitLawOptions fo;
   auto* fit = app.add_subcommand("fit-law", "Fit y = a exp(b x) to points of a sweep (sweep.h5) or a CSV, with standard errors, R² and "
