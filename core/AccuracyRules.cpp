@@ -135,6 +135,13 @@ AccuracyRules read_accuracy_rules(const std::string& path) {
     r.window_lo = w[0];
     r.window_hi = w[1];
   }
+  if (root.has("also_window")) {
+    const std::vector<double> a = root.number_array("also_window", 2);
+    if (a.size() == 2) {
+      r.also_lo = a[0];
+      r.also_hi = a[1];
+    }
+  }
   root.number("density_at_stress_Pa", 0, kInf, 0.0);
   if (auto ref = root.object("reference", true)) {
     r.reference_wall_s = ref->number("wall_s", 0, kInf, std::nullopt, true, "s");

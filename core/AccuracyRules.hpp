@@ -27,6 +27,9 @@ struct AccuracyRules {
   std::string file;            // where they were read from (for messages)
   std::string measured_on;     // the benchmark scene
   double window_lo = 0.15, window_hi = 0.6;  // the strain window of the stress errors
+  // A second window (0, 0: none): each stress error is then the larger of the two windows' errors,
+  // so that the low-stress part of the curve, which the wide window's norm barely weighs, counts too.
+  double also_lo = 0, also_hi = 0;
   double reference_wall_s = 0;  // the finest setting's cost
   double reference_steps = 0;
   std::vector<AccuracySetting> settings;

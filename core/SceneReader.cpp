@@ -866,6 +866,8 @@ void read_accuracy(JsonObject& a, SceneSpec& s, const AccuracyFixed& fixed, bool
   c.reference_steps = rules.reference_steps;
   c.window_lo = rules.window_lo;
   c.window_hi = rules.window_hi;
+  c.also_lo = rules.also_lo;
+  c.also_hi = rules.also_hi;
   const AccuracySetting& p = c.pick.setting;
   auto knob = [&](const char* name, bool is_explicit, double scene_value, double picked, double& target) {
     if (is_explicit) return c.explicit_.push_back(std::string(name) + " = " + num(scene_value));

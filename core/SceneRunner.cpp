@@ -363,7 +363,9 @@ void describe_accuracy(const SceneSpec::AccuracyChoice& a, std::ostream& out) {
   for (const auto& k : a.applied) out << "             set by the budget: " << k << "\n";
   for (const auto& k : a.explicit_) out << "             explicit in the scene (wins over the budget): " << k << "\n";
   out << "             predicted: stress-strain error " << percent(p.stress_rel_error) << " (over " << 100 * a.window_lo << "-"
-      << 100 * a.window_hi << " % strain), green density error "
+      << 100 * a.window_hi << " % strain";
+  if (a.also_hi > 0) out << " and over " << 100 * a.also_lo << "-" << 100 * a.also_hi << " %, the larger";
+  out << "), green density error "
       << percent(p.density_rel_error) << "; cost " << percent(p.wall_s / a.reference_wall_s) << " of the finest setting's wall time ("
       << std::setprecision(3) << p.wall_s << " s against " << a.reference_wall_s << " s, " << p.steps << " steps against "
       << a.reference_steps << ", on the benchmark bed)\n";

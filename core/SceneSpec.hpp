@@ -208,7 +208,7 @@ struct SceneSpec {
     AccuracyBudget budget;
     AccuracyPick pick;
     std::string rules_file, measured_on;
-    double reference_wall_s = 0, reference_steps = 0, window_lo = 0, window_hi = 0;
+    double reference_wall_s = 0, reference_steps = 0, window_lo = 0, window_hi = 0, also_lo = 0, also_hi = 0;
     std::vector<std::string> applied;   // the knobs the budget set ("/mass_scaling/factor = 400")
     std::vector<std::string> explicit_;  // the knobs the scene set itself, which win
   };

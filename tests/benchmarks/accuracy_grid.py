@@ -14,12 +14,14 @@ with run 0, the study's finest setting. Two studies are shipped:
     half a radius and more and its curves fork between runs (see the README);
   - scenes/porcelain/accuracy_study_small.json (--tag _small): 14 settings of
     scenes/porcelain/small_bed.json (1,716 particles, the default scene's granules), against factor 1,
-    0.3 of the limit, 0.2 m/s; its curves do not fork, and the shipped rules come from it over the
-    issue's 15-60 % window (--rules --rules-window 0.15 0.6).
+    0.3 of the limit, 0.2 m/s; its curves do not fork, and the shipped rules come from it
+    (--tag _small --rules).
 For each run:
   - the relative L2 error of the stress-strain curve over 15-60 % strain (the issue's window) and over
-    the rules' window (default 15-40 %), and the relative error of the wet green density where the
-    stress first reaches 25 MPa (the definitions of sweep_error.py),
+    a second window (--rules-window, default 15-40 %: the low stresses, which the wide window's norm
+    barely weighs), and the relative error of the wet green density where the stress first reaches
+    25 MPa (the definitions of sweep_error.py). A setting is within a stress budget when both
+    windows' errors are (the rules store the larger),
   - scenes/porcelain/accuracy_grid{TAG}.csv: one row per setting, with its wall time and steps,
   - scenes/porcelain/accuracy_pareto{TAG}.png: the errors against wall time, Pareto fronts marked,
   - with --rules, data/accuracy_rules.json: the table a scene's "accuracy" budget is met from
@@ -122,7 +124,7 @@ def plot(rows, chosen, path, title, rules_window):
             ax.annotate(label(rows[i]), pts[i], fontsize=7, xytext=(4, 3), textcoords="offset points")
         if chosen is not None:
             ax.plot([chosen["wall_s"]], [max(abs(chosen[key]), 1e-5)], "*", color="tab:green", ms=14,
-                    label=f"cheapest within 2 % ({win}) and 0.5 %")
+                    label=f"cheapest within 2 % (15-60 and {win}) and 0.5 %")
         ax.axhline(budget, color="tab:red", ls="--", lw=1, label=f"budget {100 * budget:g} %")
         ax.set_xlabel("wall time, one core (s)")
         ax.set_ylabel(name)
@@ -151,7 +153,9 @@ def main():
         bed = os.path.normpath(os.path.join(os.path.dirname(a.study), json.load(f)["base_scene"]))
     rows = errors(a.out, rules_window)
     ref, measured = rows[0], [r for r in rows[1:] if not math.isnan(r["stress_rel_error"]) and not math.isnan(r["density_rel_error"])]
-    ok = [r for r in measured if r["stress_rel_error_rules"] <= BUDGET[0] and abs(r["density_rel_error"]) <= BUDGET[1]
+    for r in measured:
+        r["stress_rel_error_both"] = max(r["stress_rel_error"], r["stress_rel_error_rules"])
+    ok = [r for r in measured if r["stress_rel_error_both"] <= BUDGET[0] and abs(r["density_rel_error"]) <= BUDGET[1]
           and r["punch_speed_m_s"] == 0.2]  # at the default scene's punch speed
     chosen = min(ok, key=lambda r: r["wall_s"]) if ok else None
 
@@ -176,13 +180,15 @@ def main():
     rules = {
         "about": "Measured error and cost of each accuracy setting against the finest (the reference); a scene's "
                  "\"accuracy\" budget picks the cheapest within it (core/AccuracyRules.hpp). Errors: relative L2 of the "
-                 "stress-strain curve over the strain window, |relative error| of the wet green density at the stress.",
+                 "stress-strain curve over the strain window (and over also_window where given: the larger of the two), "
+                 "|relative error| of the wet green density at the stress.",
         "measured_on": bed,
         "measured_with": f"tests/benchmarks/accuracy_grid.py over {a.study} (git {commit}), one thread per run",
-        "strain_window": list(rules_window),
+        "strain_window": list(WINDOW),
+        **({"also_window": list(rules_window)} if rules_window != WINDOW else {}),
         "density_at_stress_Pa": STRESS,
         "reference": {**{n: ref[n] for _, n in KNOBS}, "wall_s": six(ref["wall_s"]), "steps": ref["steps"]},
-        "settings": [{**{n: r[n] for _, n in KNOBS}, "stress_rel_error": six(r["stress_rel_error_rules"]),
+        "settings": [{**{n: r[n] for _, n in KNOBS}, "stress_rel_error": six(r["stress_rel_error_both"]),
                       "density_rel_error": six(abs(r["density_rel_error"])), "wall_s": six(r["wall_s"]), "steps": r["steps"]}
                      for r in measured],
     }
@@ -198,7 +204,7 @@ def main():
               f"{100 * r['density_rel_error']:>8.3g}% "
               f"{r['wall_s']:>7.1f} {r['steps']:>8.0f}" + ("" if r["exit_code"] == 0 else f"  exit code {r['exit_code']}"))
     if chosen:
-        print(f"cheapest at 0.2 m/s within {100 * BUDGET[0]:g} % ({win}) and {100 * BUDGET[1]:g} %: {label(chosen)} (run {chosen['run']}, "
+        print(f"cheapest at 0.2 m/s within {100 * BUDGET[0]:g} % (15_60 and {win}) and {100 * BUDGET[1]:g} %: {label(chosen)} (run {chosen['run']}, "
               f"{chosen['wall_s']:.1f} s)")
     else:
         print("no setting within the default budget")

@@ -220,6 +220,23 @@ TEST_CASE("check prints the predicted errors and cost, and a bad budget exits wi
   CHECK(ok.find("predicted: stress-strain error 1.5 % (over 15-60 % strain), green density error 0.4 %; cost 0.6 % of the finest setting's wall time") !=
         std::string::npos);
   CHECK(ok.find("set by the budget: /mass_scaling/factor = 100") != std::string::npos);
+  // A rules file with a second window says that its errors are the larger of the two.
+  {
+    std::ifstream in(kTable);
+    json rules = json::parse(in);
+    rules["also_window"] = {0.15, 0.4};
+    const auto table2 = dir / "rules_two_windows.json";
+    std::ofstream(table2) << rules.dump(1);
+    REQUIRE(read_accuracy_rules(table2.string()).also_hi == 0.4);
+    json j2 = j;
+    j2["accuracy"]["rules_file"] = table2.string();
+    const auto scene2 = dir / "budget2.json";
+    std::ofstream(scene2) << j2.dump(2);
+    rc = std::system((std::string(bin) + " check " + scene2.string() + " > " + out + " 2>&1").c_str());
+    CHECK(WEXITSTATUS(rc) == 0);
+    CHECK(text().find("predicted: stress-strain error 1.5 % (over 15-60 % strain and over 15-40 %, the larger), green density") !=
+          std::string::npos);
+  }
   j["accuracy"]["density_rel_error"] = 1e-6;
   std::ofstream(scene) << j.dump(2);
   rc = std::system((std::string(bin) + " check " + scene.string() + " > " + out + " 2>&1").c_str());
