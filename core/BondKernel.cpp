@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include <omp.h>
+
+#include "core/BondBatch.hpp"
 #include "models/ElasticPlasticBond.hpp"
 
 namespace gp {
@@ -34,43 +37,52 @@ class BondKernelImpl final : public BondKernel {
     force_.resize(nb);
     ti_.resize(nb);
     tj_.resize(nb);
+    if (int(batches_.size()) < omp_get_max_threads()) batches_.resize(omp_get_max_threads());
     const double dt = s.dt;
+    params_.assign(s.bond_materials.begin(), s.bond_materials.end());
+    const BondMaterialData* materials = params_.data();
     int broken_now = 0;
-#pragma omp parallel for schedule(static) reduction(+ : broken_now)
-    for (int k = 0; k < nb; ++k) {
-      if (b.broken[k]) { force_[k] = ti_[k] = tj_[k] = Vec3{}; continue; }
-      const int i = b.i[k], j = b.j[k];
-      const BondKinematics kin = bond_kinematics(p.x[i], p.x[j], p.v[i], p.v[j], p.w[i], p.w[j], b.length0[k]);
-      // Carry the stored vectors along with the bond: its turn since the last step, then the
-      // mean spin of the two particles about the bond axis.
-      if (norm2(b.normal[k]) > 0) {
-        const Vec3 a = b.normal[k];
-        const double spin = 0.5 * dot(p.w[i] + p.w[j], kin.n) * dt;
-        const Rotation rot = bond_rotation(a, kin.n, spin);
-        b.tangential[k] = rot(b.tangential[k]);
-        b.torsion[k] = rot(b.torsion[k]);
-        b.bending[k] = rot(b.bending[k]);
-        // Keep them exactly in (or along) the bond frame despite round-off.
-        b.tangential[k] -= kin.n * dot(b.tangential[k], kin.n);
-        b.bending[k] -= kin.n * dot(b.bending[k], kin.n);
-        b.torsion[k] = kin.n * dot(b.torsion[k], kin.n);
+    // Bonds in chunks of one batch: gather the intact ones, update them in one vectorised loop
+    // (core/BondBatch.hpp), scatter the new state and the forces into each bond's own slot.
+#pragma omp parallel reduction(+ : broken_now)
+    {
+      BondBatch& batch = batches_[omp_get_thread_num()];
+#pragma omp for schedule(static)
+      for (int k0 = 0; k0 < nb; k0 += BondBatch::kSize) {
+        const int k1 = std::min(nb, k0 + BondBatch::kSize);
+        batch.n = 0;
+        for (int k = k0; k < k1; ++k) {
+          if (b.broken[k]) { force_[k] = ti_[k] = tj_[k] = Vec3{}; continue; }
+          const int i = b.i[k], j = b.j[k];
+          batch.push(k, b.material[k], p.x[j] - p.x[i], p.v[i] - p.v[j], p.w[i] + p.w[j], p.w[i] - p.w[j], b.diameter[k],
+                     b.length0[k], b.normal[k], b.tangential[k], b.torsion[k], b.bending[k], b.plastic_strain[k]);
+        }
+        batch.evaluate<Model>(materials, dt);
+        for (int l = 0; l < batch.n; ++l) {
+          const int k = batch.bond[l];
+          if (batch.slow[l]) {  // a spin of 1e-2 rad or more in one step: cos and sin, in the scalar path
+            broken_now += update_scalar(s, k);
+            continue;
+          }
+          b.normal[k] = {batch.nx[l], batch.ny[l], batch.nz[l]};
+          b.tangential[k] = {batch.tx[l], batch.ty[l], batch.tz[l]};
+          b.torsion[k] = {batch.qx[l], batch.qy[l], batch.qz[l]};
+          b.bending[k] = {batch.bx[l], batch.by[l], batch.bz[l]};
+          b.plastic_strain[k] = batch.plastic[l];
+          if (batch.yielded[l]) b.yielded[k] = 1;
+          if (batch.broken[l]) {
+            // A broken bond carries nothing from now on; the pair becomes an ordinary contact at once
+            // (the contact loop checks the flag every step).
+            b.broken[k] = 1;
+            ++broken_now;
+            force_[k] = ti_[k] = tj_[k] = Vec3{};
+            continue;
+          }
+          force_[k] = {batch.fx[l], batch.fy[l], batch.fz[l]};
+          ti_[k] = {batch.tix[l], batch.tiy[l], batch.tiz[l]};
+          tj_[k] = {batch.tjx[l], batch.tjy[l], batch.tjz[l]};
+        }
       }
-      b.normal[k] = kin.n;
-      const BondGeometry g = BondGeometry::of(b.diameter[k], b.length0[k]);
-      const BondResult r = Model::update(s.bond_materials[b.material[k]], g, kin,
-                                         BondState{b.tangential[k], b.torsion[k], b.bending[k], b.plastic_strain[k]}, dt);
-      if (r.yielded) b.yielded[k] = 1;
-      if (r.broken) {
-        // A broken bond carries nothing from now on; the pair becomes an ordinary contact at once
-        // (the contact loop checks the flag every step).
-        b.broken[k] = 1;
-        ++broken_now;
-        force_[k] = ti_[k] = tj_[k] = Vec3{};
-        continue;
-      }
-      force_[k] = r.force_i;
-      ti_[k] = r.torque_i;
-      tj_[k] = r.torque_j;
     }
     s.bonds_broken += broken_now;
     const int n = int(p.size());
@@ -85,6 +97,43 @@ class BondKernelImpl final : public BondKernel {
       p.f[q] += f;
       p.t[q] += t;
     }
+  }
+
+  // One intact bond's update, the reference form of the batch's lanes; returns 1 if it broke.
+  int update_scalar(System& s, int k) {
+    BondList& b = s.bonds;
+    const Particles& p = s.p;
+    const double dt = s.dt;
+    const int i = b.i[k], j = b.j[k];
+    const BondKinematics kin = bond_kinematics(p.x[i], p.x[j], p.v[i], p.v[j], p.w[i], p.w[j], b.length0[k]);
+    // Carry the stored vectors along with the bond: its turn since the last step, then the
+    // mean spin of the two particles about the bond axis.
+    if (norm2(b.normal[k]) > 0) {
+      const Vec3 a = b.normal[k];
+      const double spin = 0.5 * dot(p.w[i] + p.w[j], kin.n) * dt;
+      const Rotation rot = bond_rotation(a, kin.n, spin);
+      b.tangential[k] = rot(b.tangential[k]);
+      b.torsion[k] = rot(b.torsion[k]);
+      b.bending[k] = rot(b.bending[k]);
+      // Keep them exactly in (or along) the bond frame despite round-off.
+      b.tangential[k] -= kin.n * dot(b.tangential[k], kin.n);
+      b.bending[k] -= kin.n * dot(b.bending[k], kin.n);
+      b.torsion[k] = kin.n * dot(b.torsion[k], kin.n);
+    }
+    b.normal[k] = kin.n;
+    const BondGeometry g = BondGeometry::of(b.diameter[k], b.length0[k]);
+    const BondResult r = Model::update(s.bond_materials[b.material[k]], g, kin,
+                                       BondState{b.tangential[k], b.torsion[k], b.bending[k], b.plastic_strain[k]}, dt);
+    if (r.yielded) b.yielded[k] = 1;
+    if (r.broken) {
+      b.broken[k] = 1;
+      force_[k] = ti_[k] = tj_[k] = Vec3{};
+      return 1;
+    }
+    force_[k] = r.force_i;
+    ti_[k] = r.torque_i;
+    tj_[k] = r.torque_j;
+    return 0;
   }
 
   double bond_energy(const System& s) const override {
@@ -108,6 +157,8 @@ class BondKernelImpl final : public BondKernel {
  private:
   BondIndex index_;
   std::vector<Vec3> force_, ti_, tj_;
+  std::vector<BondBatch> batches_;  // one per thread
+  std::vector<BondMaterialData> params_;  // the scene's bond materials without their names
 };
 
 }  // namespace

@@ -26,21 +26,25 @@ struct BondKinematics {
   Vec3 wn, wt;    // relative rotation rate w_i - w_j: twisting (along n) and bending parts
 };
 
-inline BondKinematics bond_kinematics(const Vec3& xi, const Vec3& xj, const Vec3& vi, const Vec3& vj, const Vec3& wi,
-                                      const Vec3& wj, double L0) {
+// The same from the relative quantities a batch gathers: c = x_j - x_i, dv = v_i - v_j, ws = w_i + w_j,
+// wr = w_i - w_j (each computed as bond_kinematics does, so both give the same bits).
+inline BondKinematics bond_kinematics_rel(const Vec3& c, const Vec3& dv, const Vec3& ws, const Vec3& wr, double L0) {
   BondKinematics k;
-  const Vec3 c = xj - xi;
   const double L = norm(c);
   k.n = c / L;
   k.half_c = c * 0.5;
   k.strain = (L - L0) / L0;
   // v_i + w_i x (c/2) - (v_j + w_j x (-c/2))
-  const Vec3 vrel = vi - vj + cross(wi + wj, k.half_c);
+  const Vec3 vrel = dv + cross(ws, k.half_c);
   k.vt = vrel - k.n * dot(vrel, k.n);
-  const Vec3 wrel = wi - wj;
-  k.wn = k.n * dot(wrel, k.n);
-  k.wt = wrel - k.wn;
+  k.wn = k.n * dot(wr, k.n);
+  k.wt = wr - k.wn;
   return k;
+}
+
+inline BondKinematics bond_kinematics(const Vec3& xi, const Vec3& xj, const Vec3& vi, const Vec3& vj, const Vec3& wi,
+                                      const Vec3& wj, double L0) {
+  return bond_kinematics_rel(xj - xi, vi - vj, wi + wj, wi - wj, L0);
 }
 
 // A 3x3 rotation, built once per bond and step and applied to all its stored vectors.
@@ -65,23 +69,35 @@ struct Rotation {
   }
 };
 
-// The bond's turn from direction a to b (smallest rotation), followed by a spin about b by angle t.
-inline Rotation bond_rotation(const Vec3& a, const Vec3& b, double t) {
+// The spin per step is tiny (|w dt| ~ 1e-6 rad): a Taylor series to t^6 / t^7 is exact to round-off
+// below 1e-2 rad (truncation < t^8/40320 = 2.5e-21) and skips the libm call, 7 % of a paper-scale step.
+constexpr double kSpinTaylorLimit = 1e-2;
+inline void spin_cos_sin_taylor(double t, double& cs, double& sn) {
+  const double t2 = t * t;
+  cs = 1 - t2 * (1.0 / 2 - t2 * (1.0 / 24 - t2 * (1.0 / 720)));
+  sn = t * (1 - t2 * (1.0 / 6 - t2 * (1.0 / 120 - t2 * (1.0 / 5040))));
+}
+
+// The bond's turn from direction a to b (smallest rotation), followed by a spin about b by the angle
+// with cosine cs and sine sn. Branch-free (the bond batch runs it in vector lanes): for a parallel to
+// b, or a = 0, the turn is the identity (cosine 1, the sine and axis vanish).
+inline Rotation bond_rotation_cs(const Vec3& a, const Vec3& b, double cs, double sn) {
   const Vec3 axis = cross(a, b);
   const double s = norm(axis), c = dot(a, b);
-  const Rotation turn = s < 1e-300 ? Rotation::about({1, 0, 0}, 1, 0) : Rotation::about(axis / s, c, s);
-  // The spin per step is tiny (|w dt| ~ 1e-6 rad): a Taylor series to t^6 / t^7 is exact to round-off
-  // below 1e-2 rad (truncation < t^8/40320 = 2.5e-21) and skips the libm call, 7 % of a paper-scale step.
+  const bool none = s < 1e-300;
+  const Rotation turn = Rotation::about(axis / (none ? 1.0 : s), none ? 1.0 : c, none ? 0.0 : s);
+  return turn.then(Rotation::about(b, cs, sn));
+}
+
+inline Rotation bond_rotation(const Vec3& a, const Vec3& b, double t) {
   double cs, sn;
-  if (std::abs(t) < 1e-2) {
-    const double t2 = t * t;
-    cs = 1 - t2 * (1.0 / 2 - t2 * (1.0 / 24 - t2 * (1.0 / 720)));
-    sn = t * (1 - t2 * (1.0 / 6 - t2 * (1.0 / 120 - t2 * (1.0 / 5040))));
+  if (std::abs(t) < kSpinTaylorLimit) {
+    spin_cos_sin_taylor(t, cs, sn);
   } else {
     cs = std::cos(t);
     sn = std::sin(t);
   }
-  return turn.then(Rotation::about(b, cs, sn));
+  return bond_rotation_cs(a, b, cs, sn);
 }
 
 // Rotates v about unit axis n by angle t.

@@ -5,9 +5,10 @@
 
 namespace gp {
 
-struct BondMaterial {
+// The numbers alone (no name): what the bond models read, gathered per lane by the vectorised bond
+// batch, which cannot gather from a struct holding a std::string.
+struct BondMaterialData {
   static constexpr double kNever = std::numeric_limits<double>::infinity();
-  std::string name;
   double young = 0;    // E [Pa]
   double poisson = 0;  // nu [-]
   // Elastic bond: stress-based breakage (Potyondy & Cundall 2004).
@@ -20,6 +21,10 @@ struct BondMaterial {
   double fracture_strain_tension = kNever;      // break when strain > this (the paper: 0.5)
   double fracture_strain_compression = kNever;  // break when strain < -this (off unless set)
   double shear() const { return young / (2.0 * (1.0 + poisson)); }
+};
+
+struct BondMaterial : BondMaterialData {
+  std::string name;
 };
 
 }  // namespace gp

@@ -34,7 +34,7 @@ struct BondResult {
 
 namespace bond_detail {
 // Elastic tangential, torsion and bending updates shared by both models; returns the tangential force on i.
-inline Vec3 shear_and_moments(const BondMaterial& p, const BondGeometry& g, const BondKinematics& k, BondState& s, double dt) {
+inline Vec3 shear_and_moments(const BondMaterialData& p, const BondGeometry& g, const BondKinematics& k, BondState& s, double dt) {
   const double G = p.shear();
   s.tangential += k.vt * dt;
   s.torsion -= k.wn * (dt * G * g.J / g.L0);
@@ -51,14 +51,14 @@ inline void finish(BondResult& r, const BondKinematics& k, const Vec3& fn, const
 
 struct ElasticBond {
   static constexpr const char* kName = "elastic";
-  static inline BondResult update(const BondMaterial& p, const BondGeometry& g, const BondKinematics& k, BondState s, double dt) {
+  static inline BondResult update(const BondMaterialData& p, const BondGeometry& g, const BondKinematics& k, BondState s, double dt) {
     BondResult r;
     const double sigma_n = p.young * k.strain;  // tension > 0
     const Vec3 fn = k.n * (sigma_n * g.A);      // tension pulls i towards j
     const Vec3 ft = bond_detail::shear_and_moments(p, g, k, s, dt);
     const double sigma = sigma_n + norm(s.bending) * g.d / (2 * g.I);
     const double tau = norm(ft) / g.A + norm(s.torsion) * g.d / (2 * g.J);
-    r.broken = sigma >= p.normal_strength || tau >= p.shear_strength;
+    r.broken = (sigma >= p.normal_strength) | (tau >= p.shear_strength);
     bond_detail::finish(r, k, fn, ft, s);
     return r;
   }
@@ -66,30 +66,25 @@ struct ElasticBond {
 
 struct ElasticPlasticBond {
   static constexpr const char* kName = "elastic_plastic";
-  static inline BondResult update(const BondMaterial& p, const BondGeometry& g, const BondKinematics& k, BondState s, double dt) {
+  static inline BondResult update(const BondMaterialData& p, const BondGeometry& g, const BondKinematics& k, BondState s, double dt) {
     BondResult r;
-    // Normal: elastic trial stress, then return to the yield surface (perfect plasticity).
+    // Normal: elastic trial stress, then return to the yield surface (perfect plasticity). Written
+    // without branches (selects), so that the bond batch's loop vectorises.
     const double sy_t = p.yield_strength, sy_c = p.compression_yield_ratio * p.yield_strength;
-    double sigma = p.young * (k.strain - s.plastic_strain);
-    if (sigma > sy_t) {
-      s.plastic_strain = k.strain - sy_t / p.young;
-      sigma = sy_t;
-      r.yielded = true;
-    } else if (sigma < -sy_c) {
-      s.plastic_strain = k.strain + sy_c / p.young;
-      sigma = -sy_c;
-      r.yielded = true;
-    }
+    const double trial = p.young * (k.strain - s.plastic_strain);
+    const bool yield_t = trial > sy_t, yield_c = trial < -sy_c;
+    s.plastic_strain = yield_t ? k.strain - sy_t / p.young : (yield_c ? k.strain + sy_c / p.young : s.plastic_strain);
+    const double sigma = yield_t ? sy_t : (yield_c ? -sy_c : trial);
     const Vec3 fn = k.n * (sigma * g.A);
     Vec3 ft = bond_detail::shear_and_moments(p, g, k, s, dt);
     // Tangential: the stress |Ft|/A is capped at tau_y by shortening the stored displacement.
     const double ft_abs = norm(ft), cap = p.tangential_yield * g.A;
-    if (ft_abs > cap) {
-      ft *= cap / ft_abs;
-      s.tangential *= cap / ft_abs;
-      r.yielded = true;
-    }
-    r.broken = k.strain > p.fracture_strain_tension || k.strain < -p.fracture_strain_compression;
+    const bool capped = ft_abs > cap;
+    const double scale = capped ? cap / ft_abs : 1.0;  // x 1 leaves the bits as they are
+    ft *= scale;
+    s.tangential *= scale;
+    r.yielded = yield_t | yield_c | capped;
+    r.broken = (k.strain > p.fracture_strain_tension) | (k.strain < -p.fracture_strain_compression);
     bond_detail::finish(r, k, fn, ft, s);
     return r;
   }

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <random>
 
+#include "core/BondBatch.hpp"
 #include "core/BondKernel.hpp"
 #include "models/BondKinematics.hpp"
 #include "tests/TestSystems.hpp"
@@ -343,4 +344,115 @@ TEST_CASE("Bonded pairs exchange no contact force, a broken bond becomes a conta
   CHECK(s.search.rebuilds == rebuilds);
   CHECK(norm(s.p.x[1] - s.p.x[0]) < 2 * R);
   CHECK(s.p.f[1].x > 0);
+}
+
+namespace {
+// The scalar bond update written out once more, independently of the kernel's batch: the oracle of
+// the test below (kinematics, the rotation of the stored vectors with the bond, then the model).
+template <class Model>
+void reference_update(System& s, std::vector<Vec3>& f, std::vector<Vec3>& t) {
+  BondList& b = s.bonds;
+  f.assign(s.p.size(), Vec3{});
+  t.assign(s.p.size(), Vec3{});
+  for (std::size_t k = 0; k < b.size(); ++k) {
+    if (b.broken[k]) continue;
+    const int i = b.i[k], j = b.j[k];
+    const BondKinematics kin = bond_kinematics(s.p.x[i], s.p.x[j], s.p.v[i], s.p.v[j], s.p.w[i], s.p.w[j], b.length0[k]);
+    if (norm2(b.normal[k]) > 0) {
+      const Rotation rot = bond_rotation(b.normal[k], kin.n, 0.5 * dot(s.p.w[i] + s.p.w[j], kin.n) * s.dt);
+      b.tangential[k] = rot(b.tangential[k]);
+      b.torsion[k] = rot(b.torsion[k]);
+      b.bending[k] = rot(b.bending[k]);
+      b.tangential[k] -= kin.n * dot(b.tangential[k], kin.n);
+      b.bending[k] -= kin.n * dot(b.bending[k], kin.n);
+      b.torsion[k] = kin.n * dot(b.torsion[k], kin.n);
+    }
+    b.normal[k] = kin.n;
+    const BondResult r = Model::update(s.bond_materials[b.material[k]], BondGeometry::of(b.diameter[k], b.length0[k]), kin,
+                                       BondState{b.tangential[k], b.torsion[k], b.bending[k], b.plastic_strain[k]}, s.dt);
+    if (r.yielded) b.yielded[k] = 1;
+    if (r.broken) { b.broken[k] = 1; continue; }
+    f[i] += r.force_i;
+    f[j] -= r.force_i;
+    t[i] += r.torque_i;
+    t[j] += r.torque_j;
+  }
+}
+}  // namespace
+
+TEST_CASE("The vectorised bond batch gives the scalar update's forces and state, fast-spinning lanes included",
+          "[bond][batch]") {
+  // 216 spheres with 1,700 bonds (13 batches and a partial one), two bond materials, displaced and
+  // spinning at random: strains of up to 3 % (past the yield strain 2 %: plastic flow in tension and
+  // compression), a tangential cap low enough to act, some bonds broken already, and ten spheres
+  // spinning so fast that their bonds turn by up to 1 rad per step (the scalar path's cos/sin).
+  Interaction ia;
+  System s = one_material_system(glass(), ia);
+  bonded_lattice(s, 6, 1.8);
+  BondMaterial soft = bond_material();
+  soft.tangential_yield = 5e6;
+  BondMaterial stiff = bond_material();
+  stiff.young = 3e9;
+  stiff.yield_strength = 4e7;
+  stiff.fracture_strain_tension = 0.025;  // some bonds break on the way
+  s.bond_materials = {soft, stiff};
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (std::size_t k = 0; k < s.bonds.size(); ++k) {
+    s.bonds.material[k] = int(k % 3 == 0);
+    if (k % 97 == 5) s.bonds.broken[k] = 1;
+  }
+  s.dt = 1e-8;
+  std::vector<int> fast;
+  for (int q = 0; q < 10; ++q) fast.push_back(int(rng() % s.p.size()));
+  auto randomise = [&](double strain) {
+    for (std::size_t i = 0; i < s.p.size(); ++i) {
+      s.p.x[i] += Vec3{u(rng), u(rng), u(rng)} * (strain * L0);
+      s.p.v[i] = Vec3{u(rng), u(rng), u(rng)} * 0.1;
+      s.p.w[i] = Vec3{u(rng), u(rng), u(rng)} * 1e3;
+    }
+    for (int i : fast) s.p.w[i] = Vec3{u(rng), u(rng), u(rng)} * 1e8;  // up to 1 rad per step: the Taylor series is 1e-5 off
+  };
+  auto k = make_bond_kernel("elastic_plastic");
+  System r = s;
+  std::vector<Vec3> fr, tr;
+  int slow_lanes = 0;
+  for (int step = 0; step < 4; ++step) {  // from the first call (no stored direction) to loaded bonds
+    randomise(0.012);
+    r.p = s.p;
+    s.p.f.assign(s.p.size(), Vec3{});
+    s.p.t.assign(s.p.size(), Vec3{});
+    k->compute(s);
+    reference_update<ElasticPlasticBond>(r, fr, tr);
+    for (std::size_t b = 0; b < s.bonds.size(); ++b) {
+      const int i = s.bonds.i[b], j = s.bonds.j[b];
+      if (std::abs(0.5 * dot(s.p.w[i] + s.p.w[j], s.bonds.normal[b]) * s.dt) >= kSpinTaylorLimit) ++slow_lanes;
+    }
+    // Same operations in the same order in each lane; the compiler may fuse multiply-adds differently
+    // in vector code, so equal to round-off (the yield, cap and break decisions exactly).
+    auto close = [](const Vec3& x, const Vec3& y, double scale) { return norm(x - y) <= 1e-12 * scale; };
+    double fscale = 0, tscale = 0;
+    for (std::size_t i = 0; i < s.p.size(); ++i) { fscale = std::max(fscale, norm(fr[i])); tscale = std::max(tscale, norm(tr[i])); }
+    int mismatched = 0;
+    for (std::size_t i = 0; i < s.p.size(); ++i)
+      if (!close(s.p.f[i], fr[i], fscale) || !close(s.p.t[i], tr[i], tscale)) ++mismatched;
+    for (std::size_t b = 0; b < s.bonds.size(); ++b)
+      if (s.bonds.broken[b] != r.bonds.broken[b] || s.bonds.yielded[b] != r.bonds.yielded[b] ||
+          std::abs(s.bonds.plastic_strain[b] - r.bonds.plastic_strain[b]) > 1e-15 ||
+          !close(s.bonds.tangential[b], r.bonds.tangential[b], norm(r.bonds.tangential[b]) + 1e-30) ||
+          !close(s.bonds.torsion[b], r.bonds.torsion[b], norm(r.bonds.torsion[b]) + 1e-30) ||
+          !close(s.bonds.bending[b], r.bonds.bending[b], norm(r.bonds.bending[b]) + 1e-30) ||
+          !close(s.bonds.normal[b], r.bonds.normal[b], 1.0))
+        ++mismatched;
+    double worst = 0;
+    for (std::size_t i = 0; i < s.p.size(); ++i) worst = std::max(worst, norm(s.p.f[i] - fr[i]) / fscale);
+    INFO("step " << step << ", largest force difference " << worst << " of the largest force");
+    CHECK(mismatched == 0);
+  }
+  int yielded = 0, broken = 0;
+  for (std::size_t b = 0; b < s.bonds.size(); ++b) { yielded += s.bonds.yielded[b]; broken += s.bonds.broken[b]; }
+  CHECK(s.bonds.size() > 5 * BondBatch::kSize);
+  CHECK(slow_lanes > 0);  // the cos/sin path was taken
+  CHECK(yielded > 50);    // plasticity and the cap acted
+  CHECK(broken > 20);     // and bonds broke (beyond the 18 broken beforehand)
 }
