@@ -577,27 +577,39 @@ RunOutcome run_scene(const SceneSpec& spec, BuiltScene& b, const RunOptions& opt
     const bool stop_now = !done && (signal_now != 0 || (opt.stop_at_step >= 0 && s.step >= opt.stop_at_step));
     bool checked = false;
 
-    if (s.step % spec.monitor_every == 0 || done || stop_now) {
+    // A series row or snapshot is written only from a checked state: between the monitor's full checks, the
+    // step a row is due gets all but the overlap pass (finite particles, kinetic energy and wall
+    // forces, the energy balance), so that a blow-up stops the run before it writes inf or NaN (the stability stress test at 5 x
+    // the time-step limit wrote such rows for 40 steps before the full check caught it).
+    const bool row_due = s.time >= L.next_series || done;
+    const bool snap_due = s.time >= L.next_snap && !done;
+    const bool full_check = s.step % spec.monitor_every == 0 || done || stop_now;
+    if (full_check || row_due || snap_due) {
       checked = true;
-      // 1. Finite positions and velocities.
+      // 1. Finite positions and velocities, kinetic energy and wall forces.
       for (std::size_t i = 0; i < s.p.size(); ++i)
         if (!isfinite(s.p.x[i]) || !isfinite(s.p.v[i]) || !isfinite(s.p.w[i])) {
           fail("particle " + std::to_string(s.p.id[i]) + " has a non-finite position or velocity at step " + std::to_string(s.step) +
                " (t = " + std::to_string(s.time) + " s)");
           return outcome.wall_seconds = total_wall(), outcome;
         }
-      // 2. Overlaps.
-      const Overlap o = worst_overlap();
-      if (o.fraction > spec.max_overlap_fraction) {
-        std::ostringstream m;
-        m << "overlap of " << std::setprecision(3) << o.fraction << " of the radius between " << o.between << " at step " << s.step
-          << " (t = " << s.time << " s) exceeds the limit " << spec.max_overlap_fraction
-          << " (/monitor/max_overlap_fraction); reduce the time step or the loading speed, or stiffen the particles";
-        fail(m.str());
+      const double ek = kinetic_energy(s);
+      if (!std::isfinite(ek)) {
+        std::size_t fast = 0;
+        for (std::size_t i = 1; i < s.p.size(); ++i)
+          if (norm2(s.p.v[i]) > norm2(s.p.v[fast])) fast = i;
+        fail("the kinetic energy is not finite at step " + std::to_string(s.step) + " (t = " + std::to_string(s.time) +
+             " s): the integration is unstable; fastest particle " + std::to_string(s.p.id[fast]) + "; time step " +
+             std::to_string(s.dt) + " s is " + std::to_string(b.ts.fraction) + " of the limit");
         return outcome.wall_seconds = total_wall(), outcome;
       }
-      // 3. Energy: kinetic energy above everything put in (initial kinetic + elastic, gravity, walls).
-      const double ek = kinetic_energy(s);
+      for (const Wall& w : s.walls)
+        if (!isfinite(w.force) || !std::isfinite(w.normal_force) || !std::isfinite(w.power)) {
+          fail("wall '" + w.name + "' has a non-finite force at step " + std::to_string(s.step) + " (t = " +
+               std::to_string(s.time) + " s): the integration is unstable");
+          return outcome.wall_seconds = total_wall(), outcome;
+        }
+      // 2. Energy: kinetic energy above everything put in (initial kinetic + elastic, gravity, walls).
       const double avail = L.e_kin0 + L.e_el0 + (L.pe0 - gravity_potential(s)) + L.wall_work_in;
       if (ek > 2.0 * std::max(avail, 0.0) + 1e-300) {
         std::size_t fast = 0;
@@ -610,18 +622,32 @@ RunOutcome run_scene(const SceneSpec& spec, BuiltScene& b, const RunOptions& opt
         fail(m.str());
         return outcome.wall_seconds = total_wall(), outcome;
       }
+    }
+    if (full_check) {
+      // 3. Overlaps (a pass over the pairs: at the monitor's interval only).
+      const Overlap o = worst_overlap();
+      if (o.fraction > spec.max_overlap_fraction) {
+        std::ostringstream m;
+        m << "overlap of " << std::setprecision(3) << o.fraction << " of the radius between " << o.between << " at step " << s.step
+          << " (t = " << s.time << " s) exceeds the limit " << spec.max_overlap_fraction
+          << " (/monitor/max_overlap_fraction); reduce the time step or the loading speed, or stiffen the particles";
+        fail(m.str());
+        return outcome.wall_seconds = total_wall(), outcome;
+      }
+    }
+    if (full_check || row_due || snap_due) {
       good.p = s.p;
       good.time = s.time;
       good.step = s.step;
     }
 
-    if (s.time >= L.next_series || done) {
+    if (row_due) {
       c.row(s, row);
       res.add_row(row);
       L.next_series += series_dt;
       while (L.next_series <= s.time) L.next_series += series_dt;
     }
-    if (s.time >= L.next_snap && !done) {
+    if (snap_due) {
       res.snapshot(s.time, s.p, "", &s.bonds);
       L.next_snap += snap_dt;
     }

@@ -1,8 +1,14 @@
 // Wall motion stages, rolling resistance, the insertion generator, and the stability monitor.
 #include <catch2/catch.hpp>
+#include <cmath>
+#include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <hdf5.h>
+#include <nlohmann/json.hpp>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "core/JsonReader.hpp"
 #include "core/SceneRunner.hpp"
@@ -150,6 +156,26 @@ TEST_CASE("Random insertion: no overlaps, inside the region, same seed same sphe
 }
 
 namespace {
+// Cells of series.csv that are not finite numbers, outside the columns that are NaN by design
+// before pressing starts (the inertial number and the kinetic-to-work ratio).
+int nonfinite_series_values(const std::string& path) {
+  std::ifstream f(path);
+  std::string line;
+  std::getline(f, line);
+  std::vector<std::string> names;
+  for (std::stringstream h(line); std::getline(h, line, ',');) names.push_back(line);
+  int bad = 0;
+  while (std::getline(f, line)) {
+    std::stringstream row(line);
+    std::string cell;
+    for (std::size_t c = 0; std::getline(row, cell, ','); ++c) {
+      if (c < names.size() && (names[c] == "inertial_number" || names[c] == "kinetic_to_work_ratio")) continue;
+      if (!std::isfinite(std::strtod(cell.c_str(), nullptr))) ++bad;
+    }
+  }
+  return bad;
+}
+
 const char* kUnstableScene = R"({
   "scene": "generic",
   "materials": [{"name": "m", "density_kg_m3": 2500, "young_Pa": 1e7, "poisson": 0.3}],
@@ -197,5 +223,26 @@ TEST_CASE("A run that goes unstable stops with exit code 3, a diagnosis and the 
     H5Dclose(d);
     H5Gclose(g);
     H5Fclose(f);
+    CHECK(nonfinite_series_values(opt.out_dir + "/series.csv") == 0);
   }
+}
+
+TEST_CASE("A die-pressing run at 5 x the stable step stops before it writes a non-finite row", "[monitor]") {
+  // The stability stress test's dt_5 case: the bonded test bed blows up within 10 steps, faster than
+  // the monitor's 50-step interval; the series rows (every 9 steps) are checked states too.
+  std::ifstream in("tests/data/small_press.json");
+  nlohmann::json j = nlohmann::json::parse(in);
+  j["time_step"] = {{"fraction_of_critical", 5.0}, {"allow_large_time_step", true}};
+  const SceneSpec spec = read_scene_text(j.dump(), "tests/data/small_press.json");
+  BuiltScene b = build_scene(spec, make_scene_controller(spec));
+  RunOptions opt;
+  opt.out_dir = (std::filesystem::temp_directory_path() / "gp_monitor_dt5").string();
+  opt.quiet = true;
+  std::ostringstream log;
+  const RunOutcome r = run_scene(spec, b, opt, log);
+  INFO(log.str());
+  CHECK(r.exit_code == 3);
+  CHECK(r.diagnosis.find("at step") != std::string::npos);
+  CHECK(r.diagnosis.find("unstable") != std::string::npos);
+  CHECK(nonfinite_series_values(opt.out_dir + "/series.csv") == 0);
 }
