@@ -25,8 +25,12 @@ if [ ${#missing[@]} -gt 0 ]; then
 fi
 
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release > build.log 2>&1 || { cat build.log; exit 1; }
-cmake --build build -j"$(nproc)" 2>&1 | tee -a build.log | grep -E "error|warning" || true
-[ "${PIPESTATUS[0]}" -eq 0 ] || { echo "setup: build failed, see build.log"; exit 1; }
+# The build's own status (not grep's, nor the pipeline's under pipefail, which `|| true` would hide).
+set +e
+cmake --build build -j"$(nproc)" 2>&1 | tee -a build.log | grep -E "error|warning"
+build_status=${PIPESTATUS[0]}
+set -e
+[ "$build_status" -eq 0 ] || { echo "setup: build failed (exit $build_status), see build.log"; exit 1; }
 
 case "$mode" in
   # Tests run one at a time: each one uses all cores through OpenMP.
