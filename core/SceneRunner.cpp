@@ -577,15 +577,15 @@ RunOutcome run_scene(const SceneSpec& spec, BuiltScene& b, const RunOptions& opt
     const bool stop_now = !done && (signal_now != 0 || (opt.stop_at_step >= 0 && s.step >= opt.stop_at_step));
     bool checked = false;
 
-    // A series row or snapshot is written only from a checked state: between the monitor's full checks, the
-    // step a row is due gets all but the overlap pass (finite particles, kinetic energy and wall
-    // forces, the energy balance), so that a blow-up stops the run before it writes inf or NaN (the stability stress test at 5 x
-    // the time-step limit wrote such rows for 40 steps before the full check caught it).
+    // A series row or snapshot is written only from a checked state: between the monitor's full
+    // checks, the step a row is due gets all but the overlap pass (finite particles, kinetic energy
+    // and wall forces, the energy balance), so that a blow-up stops the run before it writes inf or
+    // NaN (the stability stress test at 5 x the time-step limit wrote such rows for 40 steps before
+    // the full check caught it).
     const bool row_due = s.time >= L.next_series || done;
     const bool snap_due = s.time >= L.next_snap && !done;
     const bool full_check = s.step % spec.monitor_every == 0 || done || stop_now;
     if (full_check || row_due || snap_due) {
-      checked = true;
       // 1. Finite positions and velocities, kinetic energy and wall forces.
       for (std::size_t i = 0; i < s.p.size(); ++i)
         if (!isfinite(s.p.x[i]) || !isfinite(s.p.v[i]) || !isfinite(s.p.w[i])) {
@@ -635,7 +635,8 @@ RunOutcome run_scene(const SceneSpec& spec, BuiltScene& b, const RunOptions& opt
         return outcome.wall_seconds = total_wall(), outcome;
       }
     }
-    if (full_check || row_due || snap_due) {
+    if (full_check) {  // the last good state and checkpoints come from fully checked states only
+      checked = true;
       good.p = s.p;
       good.time = s.time;
       good.step = s.step;
