@@ -121,9 +121,10 @@ double bond_update_bytes(const System& s) {
 
 // One set of bonds timed with each thread count; `steps` bond loops per repeat.
 void time_bonds(const System& s, const char* label, long steps, int repeats, const std::vector<int>& threads,
-                std::ostream& out) {
+                const std::vector<double>& triad_bytes_per_s, std::ostream& out) {
   const double bytes = bond_update_bytes(s);
-  for (int nt : threads) {
+  for (std::size_t t = 0; t < threads.size(); ++t) {
+    const int nt = threads[t];
     omp_set_num_threads(nt);
     std::vector<double> secs;
     for (int rep = 0; rep < repeats; ++rep) {
@@ -143,12 +144,11 @@ void time_bonds(const System& s, const char* label, long steps, int repeats, con
     std::sort(secs.begin(), secs.end());
     const double med = secs[secs.size() / 2];
     const double ups = double(s.bonds.size()) * steps / med;
-    const BandwidthResult bw = measure_memory_bandwidth();
+    const double bw = triad_bytes_per_s[t];
     out << "granupress-bonds set=" << label << " particles=" << s.p.size() << " bonds=" << s.bonds.size()
         << " steps=" << steps << " threads=" << nt << " median_seconds=" << med << " bond_updates_per_s=" << ups
         << " bytes_per_update=" << bytes << " bond_bytes_per_s=" << ups * bytes
-        << " stream_triad_bytes_per_s=" << bw.triad_bytes_per_s
-        << " fraction_of_bandwidth=" << ups * bytes / bw.triad_bytes_per_s << "\n"
+        << " stream_triad_bytes_per_s=" << bw << " fraction_of_bandwidth=" << ups * bytes / bw << "\n"
         << std::flush;
   }
 }
@@ -181,7 +181,13 @@ void bond_benchmark(const BenchOptions& o, const std::vector<int>& threads, std:
   std::uint64_t st = 12345;
   auto u = [&] { st = st * 6364136223846793005ULL + 1442695040888963407ULL; return double(st >> 11) / 9007199254740992.0 - 0.5; };
   for (std::size_t i = 0; i < s.p.size(); ++i) { s.p.v[i] = {u() * 1e-3, u() * 1e-3, u() * 1e-3}; s.p.w[i] = {u(), u(), u()}; }
-  time_bonds(s, "granule", o.steps, o.repeats, threads, out);
+  // The bandwidth once per thread count, shared by both sets.
+  std::vector<double> triad;
+  for (int nt : threads) {
+    omp_set_num_threads(nt);
+    triad.push_back(measure_memory_bandwidth().triad_bytes_per_s);
+  }
+  time_bonds(s, "granule", o.steps, o.repeats, threads, triad, out);
   if (o.bond_copies < 2) return;
 
   System big;
@@ -202,7 +208,7 @@ void bond_benchmark(const BenchOptions& o, const std::vector<int>& threads, std:
   big.bonds.shrink_to_fit();
   // The same number of bond updates per repeat as the granule's.
   const long steps = std::max(10L, o.steps / o.bond_copies);
-  time_bonds(big, "copies", steps, o.repeats, threads, out);
+  time_bonds(big, "copies", steps, o.repeats, threads, triad, out);
 }
 
 int run_benchmark(const BenchOptions& o, std::ostream& out) {

@@ -594,12 +594,15 @@ RunOutcome run_scene(const SceneSpec& spec, BuiltScene& b, const RunOptions& opt
           return outcome.wall_seconds = total_wall(), outcome;
         }
       const double ek = kinetic_energy(s);
-      if (!std::isfinite(ek)) {
-        std::size_t fast = 0;
+      auto fastest = [&] {
+        std::size_t f = 0;
         for (std::size_t i = 1; i < s.p.size(); ++i)
-          if (norm2(s.p.v[i]) > norm2(s.p.v[fast])) fast = i;
+          if (norm2(s.p.v[i]) > norm2(s.p.v[f])) f = i;
+        return f;
+      };
+      if (!std::isfinite(ek)) {
         fail("the kinetic energy is not finite at step " + std::to_string(s.step) + " (t = " + std::to_string(s.time) +
-             " s): the integration is unstable; fastest particle " + std::to_string(s.p.id[fast]) + "; time step " +
+             " s): the integration is unstable; fastest particle " + std::to_string(s.p.id[fastest()]) + "; time step " +
              std::to_string(s.dt) + " s is " + std::to_string(b.ts.fraction) + " of the limit");
         return outcome.wall_seconds = total_wall(), outcome;
       }
@@ -609,28 +612,26 @@ RunOutcome run_scene(const SceneSpec& spec, BuiltScene& b, const RunOptions& opt
                std::to_string(s.time) + " s): the integration is unstable");
           return outcome.wall_seconds = total_wall(), outcome;
         }
-      // 2. Energy: kinetic energy above everything put in (initial kinetic + elastic, gravity, walls).
+      // 2. Overlaps (a pass over the pairs: at the monitor's interval only).
+      if (full_check) {
+        const Overlap o = worst_overlap();
+        if (o.fraction > spec.max_overlap_fraction) {
+          std::ostringstream m;
+          m << "overlap of " << std::setprecision(3) << o.fraction << " of the radius between " << o.between << " at step "
+            << s.step << " (t = " << s.time << " s) exceeds the limit " << spec.max_overlap_fraction
+            << " (/monitor/max_overlap_fraction); reduce the time step or the loading speed, or stiffen the particles";
+          fail(m.str());
+          return outcome.wall_seconds = total_wall(), outcome;
+        }
+      }
+      // 3. Energy: kinetic energy above everything put in (initial kinetic + elastic, gravity, walls).
       const double avail = L.e_kin0 + L.e_el0 + (L.pe0 - gravity_potential(s)) + L.wall_work_in;
       if (ek > 2.0 * std::max(avail, 0.0) + 1e-300) {
-        std::size_t fast = 0;
-        for (std::size_t i = 1; i < s.p.size(); ++i)
-          if (norm2(s.p.v[i]) > norm2(s.p.v[fast])) fast = i;
+        const std::size_t fast = fastest();
         std::ostringstream m;
         m << "kinetic energy " << ek << " J exceeds twice the energy put in (" << avail << " J) at step " << s.step
           << " (t = " << s.time << " s): the integration is unstable; fastest particle " << s.p.id[fast] << " at "
           << norm(s.p.v[fast]) << " m/s; time step " << s.dt << " s is " << b.ts.fraction << " of the limit";
-        fail(m.str());
-        return outcome.wall_seconds = total_wall(), outcome;
-      }
-    }
-    if (full_check) {
-      // 3. Overlaps (a pass over the pairs: at the monitor's interval only).
-      const Overlap o = worst_overlap();
-      if (o.fraction > spec.max_overlap_fraction) {
-        std::ostringstream m;
-        m << "overlap of " << std::setprecision(3) << o.fraction << " of the radius between " << o.between << " at step " << s.step
-          << " (t = " << s.time << " s) exceeds the limit " << spec.max_overlap_fraction
-          << " (/monitor/max_overlap_fraction); reduce the time step or the loading speed, or stiffen the particles";
         fail(m.str());
         return outcome.wall_seconds = total_wall(), outcome;
       }

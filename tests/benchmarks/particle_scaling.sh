@@ -3,7 +3,7 @@
 # 10k, 20k, 40k and 160k spheres, each settled once in a die scaled by (N / 20000)^(1/3) so that all
 # beds have the same shape, timed in interleaved rounds (one run of each count per round, so that
 # the counts share the machine's noise); prints the median time per step and particle-steps per
-# second of each count. Settling the 160k bed takes about 40 min on one core, once.
+# second of each count. Settling the 160k bed took 53 min on one core, once.
 # usage: tests/benchmarks/particle_scaling.sh [BUILD_DIR=build] [ROUNDS=3] [STEPS=1000] [THREADS=1] [COUNTS="10000 20000 40000 160000"]
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
