@@ -207,7 +207,11 @@ class ContactForceKernel final : public ForceKernel {
   double contact_energy(const System& s) const override {
     const Particles& p = s.p;
     double e = 0;
+    const bool bonded = !s.pairs.bond.empty();
     for (std::size_t k = 0; k < s.pairs.size(); ++k) {
+      // A pair held by an intact bond exchanges no contact force, so it stores no contact energy
+      // (its overlap is the bond's compression, counted by the bond kernel).
+      if (bonded && s.pairs.bond[k] >= 0 && !s.bonds.broken[s.pairs.bond[k]]) continue;
       const int i = s.pairs.first[k], j = s.pairs.second[k];
       const double delta = p.r[i] + p.r[j] - norm(p.x[j] - p.x[i]);
       if (delta > 0)

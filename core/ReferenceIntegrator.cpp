@@ -1,8 +1,33 @@
+// How the history gets into CVODE (see the header for what is covered).
+//
+// State: y = [x, v, w (3n each), xi of each contact slot (3 per slot), each bond's tangential
+// displacement, torsion moment, bending moment (3 each) and plastic strain (1)].
+//
+// Rates: the explicit updates' limits as dt -> 0 (models/HertzMindlin.hpp, models/ElasticPlasticBond.hpp):
+//   contact, sticking:  xi' = vt - n (xi . n')              (the projection onto the turning tangent plane)
+//   contact, sliding:   xi' = vt - xh (vt . xh) + c' xh - n (xi . n'),  xh = xi/|xi|, |xi| = c = mu Fn/St
+//                       (the cap: the trial xi + vt dt is shortened back to c every step)
+//   bond:               u' = Omega x u + (the model's rate),  Omega = n x n' + n (w_i + w_j).n / 2
+//                       (the stored vectors turn with the bond and spin with the particles' mean spin)
+//                       tangential: + vt (- the outward part while capped), torsion: - wn G J/L0,
+//                       bending: - wt E I/L0, plastic strain: + strain rate while yielding.
+// Switches are roots of functions of the state (three per contact slot and per bond): CVODE stops
+// at each, the mode changes and CVODE restarts from there.
+//
+// GP_REFERENCE_TRACE=1 prints each located switch (time, root index, direction) to stderr.
+//
+// Forces: the kernels see the state through their history arrays, with dt = 0 (no increment). A
+// sliding contact hands them xi scaled to just above c, so that the kernel takes its capped branch:
+// the force is then exactly mu Fn along -xh (the stick branch would add the tangential damping).
 #include "core/ReferenceIntegrator.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <cvode/cvode.h>
 #include <nvector/nvector_serial.h>
@@ -10,40 +35,363 @@
 #include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
 #include "core/Integrator.hpp"
+#include "models/BondKinematics.hpp"
+#include "models/HertzMindlin.hpp"
 
 namespace gp {
 
 namespace {
 
-struct Problem {
-  System* s;
-  ForceKernel* contacts;
-  BondKernel* bonds;
-  long rhs = 0;
+enum class Friction : signed char { Out, Stick, Slide, Loose };  // Loose: touching with Fn <= 0
+enum class Normal : signed char { Elastic, YieldTension, YieldCompression };
+
+struct ContactSlot {
+  int i = -1, j = -1;         // j < 0: a wall contact
+  int wall = -1, index = -1;  // the wall and the place in its contact list, or -1 and the pair index
+  int prm = 0;
+  bool bonded = false;        // an intact bond joins the pair: the kernel gives it no contact force
+  Friction mode = Friction::Out;
+  // from the last evaluation
+  ContactKinematics k{};
+  Vec3 ndot;
+  bool touching = false;
+  double c = 0, c_dot = 0, fn_raw = 0, vn_dot = 0;
 };
 
-// y = [x (3n), v (3n), w (3n)]; ydot = [v, f/m, t/I] with forces from the kernels at state y.
-int rhs(sunrealtype t, N_Vector y, N_Vector ydot, void* user) {
-  Problem& P = *static_cast<Problem*>(user);
-  System& s = *P.s;
-  const std::size_t n = s.p.size();
-  const double* Y = N_VGetArrayPointer(y);
-  double* D = N_VGetArrayPointer(ydot);
-  for (std::size_t i = 0; i < n; ++i) {
-    s.p.x[i] = {Y[3 * i], Y[3 * i + 1], Y[3 * i + 2]};
-    s.p.v[i] = {Y[3 * n + 3 * i], Y[3 * n + 3 * i + 1], Y[3 * n + 3 * i + 2]};
-    s.p.w[i] = {Y[6 * n + 3 * i], Y[6 * n + 3 * i + 1], Y[6 * n + 3 * i + 2]};
+struct BondSlot {
+  Friction tangential = Friction::Stick;  // Stick or Slide (on the cap tau_y)
+  Normal normal = Normal::Elastic;
+  BondKinematics k{};
+  double strain_rate = 0;
+};
+
+Vec3 get(const double* y, std::size_t o) { return {y[o], y[o + 1], y[o + 2]}; }
+void put(double* y, std::size_t o, const Vec3& v) { y[o] = v.x; y[o + 1] = v.y; y[o + 2] = v.z; }
+Vec3 direction(const Vec3& a, const Vec3& fallback) {
+  const double l = norm(a);
+  if (l > 0) return a / l;
+  const double f = norm(fallback);
+  return f > 0 ? fallback / f : Vec3{};
+}
+bool finite(double v) { return std::isfinite(v); }
+
+struct Problem {
+  System* s = nullptr;
+  ForceKernel* contacts = nullptr;
+  BondKernel* bonds = nullptr;
+  bool plastic = false;
+  int nm = 0;
+  std::vector<HertzMindlin::Params> prm;
+  std::vector<ContactSlot> cs;
+  std::vector<BondSlot> bs;
+  std::size_t n = 0, off_xi = 0, off_bond = 0, size = 0;
+  std::vector<double> scratch;
+  double tau = 0;  // a contact that starts with c > |vt| tau sticks (see enter)
+  long rhs = 0;
+
+  ContactState& history(const ContactSlot& q) {
+    return q.j >= 0 ? s->pairs.state[q.index] : s->wall_contacts[q.wall].state[q.index];
   }
-  s.time = t;
-  P.contacts->compute(s);
-  if (P.bonds) P.bonds->compute(s);
-  for (std::size_t i = 0; i < n; ++i)
-    for (int c = 0; c < 3; ++c) {
-      D[3 * i + c] = s.p.v[i][c];
-      D[3 * n + 3 * i + c] = s.p.f[i][c] * s.p.inv_m[i];
-      D[6 * n + 3 * i + c] = s.p.t[i][c] * s.p.inv_inertia[i];
+
+  // The contact's kinematics as the force kernel computes them, and the turning rate of its normal.
+  void geometry(ContactSlot& q) {
+    const Particles& p = s->p;
+    const int i = q.i;
+    if (q.j >= 0) {
+      const int j = q.j;
+      const Vec3 d = p.x[j] - p.x[i];
+      const double dist2 = norm2(d), rsum = p.r[i] + p.r[j];
+      const double dist = std::sqrt(dist2);
+      q.touching = dist2 < rsum * rsum;
+      q.k.n = d * (1.0 / dist);
+      q.k.delta = rsum - dist;
+      q.k.rstar = p.r[i] * p.r[j] / rsum;
+      q.k.mstar = p.m[i] * p.m[j] / (p.m[i] + p.m[j]);
+      const Vec3 vrel = p.v[i] - p.v[j] + cross(p.w[i] * p.r[i] + p.w[j] * p.r[j], q.k.n);
+      q.k.vn = dot(vrel, q.k.n);
+      q.k.vt = vrel - q.k.n * q.k.vn;
+      const Vec3 dv = p.v[j] - p.v[i];
+      q.ndot = (dv - q.k.n * dot(dv, q.k.n)) / dist;
+    } else {
+      double dist = 0;
+      s->walls[q.wall].distance(p.x[i], dist, q.k.n);  // a plane at rest: n is fixed
+      q.touching = dist < p.r[i];
+      q.k.delta = p.r[i] - dist;
+      q.k.rstar = p.r[i];
+      q.k.mstar = p.m[i];
+      const Vec3 vrel = p.v[i] + cross(p.w[i] * p.r[i], q.k.n);
+      q.k.vn = dot(vrel, q.k.n);
+      q.k.vt = vrel - q.k.n * q.k.vn;
+      q.ndot = {};
     }
-  ++P.rhs;
+  }
+
+  // d(vn)/dt from the accelerations in D (the rotation terms of vrel have no normal part).
+  double vn_dot(const ContactSlot& q, const double* D) const {
+    const Vec3 ai = get(D, 3 * n + 3 * q.i);
+    if (q.j < 0) return dot(ai, q.k.n);
+    const Vec3 aj = get(D, 3 * n + 3 * q.j);
+    return dot(ai - aj, q.k.n) + dot(s->p.v[q.i] - s->p.v[q.j], q.ndot);
+  }
+
+  void evaluate(double t, const double* Y, double* D) {
+    System& S = *s;
+    Particles& p = S.p;
+    for (std::size_t i = 0; i < n; ++i) {
+      p.x[i] = get(Y, 3 * i);
+      p.v[i] = get(Y, 3 * n + 3 * i);
+      p.w[i] = get(Y, 6 * n + 3 * i);
+    }
+    S.time = t;
+    // Contacts: the history the kernel sees.
+    for (std::size_t q = 0; q < cs.size(); ++q) {
+      ContactSlot& c = cs[q];
+      geometry(c);
+      ContactState& st = history(c);
+      st = ContactState{};
+      c.c = c.c_dot = c.fn_raw = 0;
+      if (c.bonded || !c.touching) continue;
+      HertzMindlin::slip_limit(prm[c.prm], c.k, 0.0, c.c, c.c_dot, c.fn_raw);
+      const Vec3 xi = get(Y, off_xi + 3 * q);
+      switch (c.mode) {
+        case Friction::Stick: st.xi = xi; break;
+        case Friction::Slide: st.xi = direction(xi, c.k.vt) * std::max(c.c * (1 + 1e-9), 1e-30); break;
+        case Friction::Loose: st.xi = direction(xi, c.k.vt) * 1e-30; break;  // the capped branch, cap 0
+        case Friction::Out: break;  // touching before the onset is located: as the explicit code's first step
+      }
+    }
+    // Bonds: the stored vectors in the current bond frame (the kernel's turn is then the identity).
+    BondList& b = S.bonds;
+    for (std::size_t k = 0; k < bs.size(); ++k) {
+      if (b.broken[k]) continue;
+      const int i = b.i[k], j = b.j[k];
+      bs[k].k = bond_kinematics(p.x[i], p.x[j], p.v[i], p.v[j], p.w[i], p.w[j], b.length0[k]);
+      const std::size_t o = off_bond + 10 * k;
+      b.normal[k] = bs[k].k.n;
+      b.tangential[k] = get(Y, o);
+      b.torsion[k] = get(Y, o + 3);
+      b.bending[k] = get(Y, o + 6);
+      b.plastic_strain[k] = Y[o + 9];
+    }
+    contacts->compute(S);
+    if (bonds) {
+      const long before = S.bonds_broken;
+      bonds->compute(S);
+      if (S.bonds_broken != before)
+        throw std::runtime_error("reference integrator: a bond broke at t = " + std::to_string(t) +
+                                 " s; breakage is outside the reference (raise the fracture strains)");
+    }
+    ++rhs;
+    for (std::size_t i = 0; i < n; ++i) {
+      put(D, 3 * i, p.v[i]);
+      put(D, 3 * n + 3 * i, p.f[i] * p.inv_m[i]);
+      put(D, 6 * n + 3 * i, p.t[i] * p.inv_inertia[i]);
+    }
+    // Contact history rates.
+    for (std::size_t q = 0; q < cs.size(); ++q) {
+      ContactSlot& c = cs[q];
+      Vec3 rate{};
+      if (!c.bonded) c.vn_dot = vn_dot(c, D);
+      if (!c.bonded && c.touching) {
+        HertzMindlin::slip_limit(prm[c.prm], c.k, c.vn_dot, c.c, c.c_dot, c.fn_raw);
+        const Vec3 xi = get(Y, off_xi + 3 * q);
+        const Vec3 turn = c.k.n * dot(xi, c.ndot);
+        if (c.mode == Friction::Stick || c.mode == Friction::Slide) {
+          // On the cap the outward rate is c' (the trial is shortened back to c), unless vt grows |xi|
+          // more slowly than that: then it sticks. Taking the smaller of the two also covers a switch
+          // CVODE cannot see (a root function that starts at zero and leaves it the wrong way).
+          const Vec3 h = direction(xi, c.k.vt);
+          const double vr = dot(c.k.vt, h);
+          const bool on_cap = c.mode == Friction::Slide || norm(xi) >= c.c;
+          rate = c.k.vt + h * ((on_cap ? std::min(vr, c.c_dot) : vr) - vr) - turn;
+        }
+      }
+      put(D, off_xi + 3 * q, rate);
+    }
+    // Bond history rates.
+    for (std::size_t k = 0; k < bs.size(); ++k) {
+      const std::size_t o = off_bond + 10 * k;
+      if (b.broken[k]) {
+        for (int m = 0; m < 10; ++m) D[o + m] = 0;
+        continue;
+      }
+      const BondKinematics& kk = bs[k].k;
+      const int i = b.i[k], j = b.j[k];
+      const BondMaterialData& mat = S.bond_materials[b.material[k]];
+      const BondGeometry g = BondGeometry::of(b.diameter[k], b.length0[k]);
+      const Vec3 c = p.x[j] - p.x[i], dv = p.v[j] - p.v[i];
+      const Vec3 ndot = (dv - kk.n * dot(dv, kk.n)) / norm(c);
+      const Vec3 omega = cross(kk.n, ndot) + kk.n * (0.5 * dot(p.w[i] + p.w[j], kk.n));
+      bs[k].strain_rate = dot(dv, kk.n) / b.length0[k];
+      const Vec3 T = get(Y, o), Q = get(Y, o + 3), B = get(Y, o + 6);
+      Vec3 dT = cross(omega, T) + kk.vt;
+      const double cap = mat.tangential_yield * b.length0[k] / mat.shear();  // |T| at tau_y
+      if (plastic && (bs[k].tangential == Friction::Slide || norm(T) >= cap)) {
+        const Vec3 h = direction(T, kk.vt);
+        dT -= h * std::max(dot(kk.vt, h), 0.0);  // on the cap: no outward growth
+      }
+      put(D, o, dT);
+      put(D, o + 3, cross(omega, Q) - kk.wn * (mat.shear() * g.J / g.L0));
+      put(D, o + 6, cross(omega, B) - kk.wt * (mat.young * g.I / g.L0));
+      // Plastic flow only outward from the yield surface (the max/min also covers a missed switch).
+      const double rate = bs[k].strain_rate, trial = mat.young * (kk.strain - Y[o + 9]);
+      const bool tension = bs[k].normal == Normal::YieldTension || (plastic && trial > mat.yield_strength);
+      const bool compression = bs[k].normal == Normal::YieldCompression ||
+                               (plastic && trial < -mat.compression_yield_ratio * mat.yield_strength);
+      D[o + 9] = tension ? std::max(rate, 0.0) : (compression ? std::min(rate, 0.0) : 0.0);
+    }
+  }
+
+  // Three root functions per contact slot, then three per bond (each sign change is a switch).
+  void roots(const double* Y, double* g) const {
+    for (std::size_t q = 0; q < cs.size(); ++q) {
+      const ContactSlot& c = cs[q];
+      double* gq = g + 3 * q;
+      gq[0] = c.bonded ? 1.0 : c.k.delta;  // onset (up) and end (down)
+      gq[1] = 1.0;                          // stick -> slide, slide -> stick (down)
+      gq[2] = 1.0;                          // Fn through zero: loose (down), loaded again (up)
+      if (c.bonded || c.mode == Friction::Out) continue;
+      const Vec3 xi = get(Y, off_xi + 3 * q);
+      if (c.mode == Friction::Stick) gq[1] = c.c - norm(xi);
+      if (c.mode == Friction::Slide && c.touching) gq[1] = dot(c.k.vt, direction(xi, c.k.vt)) - c.c_dot;
+      gq[2] = c.touching ? c.fn_raw : c.k.delta;  // both zero at delta = 0: continuous
+    }
+    const BondList& b = s->bonds;
+    for (std::size_t k = 0; k < bs.size(); ++k) {
+      double* gk = g + 3 * cs.size() + 3 * k;
+      gk[0] = gk[1] = gk[2] = 1.0;
+      if (!plastic || b.broken[k]) continue;
+      const BondMaterialData& mat = s->bond_materials[b.material[k]];
+      const std::size_t o = off_bond + 10 * k;
+      const double cap = mat.tangential_yield * b.length0[k] / mat.shear();  // |T| at tau_y
+      const Vec3 T = get(Y, o);
+      if (finite(cap)) gk[0] = bs[k].tangential == Friction::Stick ? cap - norm(T) : dot(bs[k].k.vt, direction(T, bs[k].k.vt));
+      const double trial = mat.young * (bs[k].k.strain - Y[o + 9]);
+      const double sy_t = mat.yield_strength, sy_c = mat.compression_yield_ratio * mat.yield_strength;
+      switch (bs[k].normal) {
+        case Normal::Elastic:
+          if (finite(sy_t)) gk[1] = sy_t - trial;
+          if (finite(sy_c)) gk[2] = trial + sy_c;
+          break;
+        case Normal::YieldTension: gk[1] = bs[k].strain_rate; break;
+        case Normal::YieldCompression: gk[1] = -bs[k].strain_rate; break;
+      }
+    }
+  }
+
+  // A contact starts carrying load (onset, or Fn back above zero), with xi = 0. It sticks when its
+  // slip limit c is already more than |vt| tau (a damped onset: c ~ delta^-1/4); when c starts at
+  // zero it sticks if c grows faster than |xi| would (c' >= |vt|), and slides otherwise.
+  void enter(ContactSlot& c, double* xi, ReferenceReport& rep) {
+    put(xi, 0, Vec3{});
+    // At an onset the root leaves delta at zero or a hair either side: the slip limit is taken as
+    // delta -> 0+, at 1e-12 R*.
+    ContactKinematics k = c.k;
+    k.delta = std::max(k.delta, 1e-12 * k.rstar);
+    double cc = 0, cd = 0, fn = 0;
+    HertzMindlin::slip_limit(prm[c.prm], k, c.vn_dot, cc, cd, fn);
+    if (!(fn > 0) || prm[c.prm].mu <= 0) {
+      c.mode = Friction::Loose;
+      return;
+    }
+    const double vt = norm(c.k.vt);
+    if (cc > vt * tau || vt <= cd) {
+      c.mode = Friction::Stick;
+    } else {
+      c.mode = Friction::Slide;
+      put(xi, 0, direction(Vec3{}, c.k.vt) * cc);
+      ++rep.stick_to_slide;
+    }
+  }
+
+  // Applies the switches CVODE located (found[r] = +1 rising, -1 falling), and every other switch
+  // whose condition holds here to within round-off. Roots closer together than CVODE's smallest
+  // step (the symmetric contacts and bonds of a regular granule) are otherwise lost: after the
+  // restart, a root function that has already changed sign does not count as crossing.
+  void switch_modes(double* Y, const int* found, ReferenceReport& rep) {
+    constexpr double tol = 1e-9;
+    for (std::size_t q = 0; q < cs.size(); ++q) {
+      ContactSlot& c = cs[q];
+      if (c.bonded) continue;
+      const int* f = found + 3 * q;
+      double* xi = Y + off_xi + 3 * q;
+      const Vec3 h = direction(get(xi, 0), c.k.vt);
+      const double vr = dot(c.k.vt, h);
+      const double near = tol * c.k.rstar;
+      if (c.mode != Friction::Out && (f[0] < 0 || c.k.delta < -near)) {  // the contact ends: no history
+        c.mode = Friction::Out;
+        put(xi, 0, Vec3{});
+        ++rep.contact_ends;
+      } else if (c.mode == Friction::Out &&
+                 (f[0] > 0 || (c.k.delta > -near && c.k.vn > 0) || (c.touching && c.fn_raw > 0))) {
+        ++rep.contact_onsets;
+        enter(c, xi, rep);
+      } else if (c.mode == Friction::Out) {
+        continue;
+      } else if (c.mode != Friction::Loose && (f[2] < 0 || !(c.fn_raw > 0))) {
+        c.mode = Friction::Loose;
+        put(xi, 0, Vec3{});
+        ++rep.loose;
+      } else if (c.mode == Friction::Loose && (f[2] > 0 || c.fn_raw > 0)) {
+        enter(c, xi, rep);
+      } else if (c.mode == Friction::Stick && (f[1] < 0 || (norm(get(xi, 0)) >= c.c * (1 - tol) && vr > c.c_dot))) {
+        c.mode = Friction::Slide;
+        ++rep.stick_to_slide;
+      } else if (c.mode == Friction::Slide && (f[1] < 0 || vr - c.c_dot <= tol * (std::abs(vr) + std::abs(c.c_dot)))) {
+        c.mode = Friction::Stick;
+        put(xi, 0, h * c.c);  // on the cap exactly
+        ++rep.slide_to_stick;
+      }
+    }
+    BondList& b = s->bonds;
+    double rate_scale = 0;
+    for (std::size_t k = 0; k < bs.size(); ++k) rate_scale = std::max(rate_scale, std::abs(bs[k].strain_rate));
+    for (std::size_t k = 0; k < bs.size() && plastic; ++k) {
+      if (b.broken[k]) continue;
+      const int* f = found + 3 * cs.size() + 3 * k;
+      const BondMaterialData& mat = s->bond_materials[b.material[k]];
+      double* y = Y + off_bond + 10 * k;
+      BondSlot& bk = bs[k];
+      const double cap = mat.tangential_yield * b.length0[k] / mat.shear();
+      const Vec3 h = direction(get(y, 0), bk.k.vt);
+      const double vr = dot(bk.k.vt, h);
+      if (bk.tangential == Friction::Stick && finite(cap) && (f[0] < 0 || (norm(get(y, 0)) >= cap * (1 - tol) && vr > 0))) {
+        bk.tangential = Friction::Slide;
+        ++rep.bond_caps;
+      } else if (bk.tangential == Friction::Slide && (f[0] < 0 || vr <= tol * norm(bk.k.vt))) {
+        bk.tangential = Friction::Stick;
+        put(y, 0, h * cap);
+        ++rep.bond_cap_releases;
+      }
+      const double trial = mat.young * (bk.k.strain - y[9]);
+      const double sy_t = mat.yield_strength, sy_c = mat.compression_yield_ratio * mat.yield_strength;
+      const double rate = bk.strain_rate, slow = tol * rate_scale;
+      if (bk.normal == Normal::Elastic && finite(sy_t) && (f[1] < 0 || (trial >= sy_t * (1 - tol) && rate > slow))) {
+        bk.normal = Normal::YieldTension;
+        y[9] = bk.k.strain - sy_t / mat.young;  // on the yield surface exactly
+        ++rep.bond_yields;
+      } else if (bk.normal == Normal::Elastic && finite(sy_c) && (f[2] < 0 || (trial <= -sy_c * (1 - tol) && rate < -slow))) {
+        bk.normal = Normal::YieldCompression;
+        y[9] = bk.k.strain + sy_c / mat.young;
+        ++rep.bond_yields;
+      } else if ((bk.normal == Normal::YieldTension && (f[1] < 0 || rate <= slow)) ||
+                 (bk.normal == Normal::YieldCompression && (f[1] < 0 || rate >= -slow))) {
+        bk.normal = Normal::Elastic;
+        ++rep.bond_unloads;
+      }
+    }
+  }
+};
+
+int rhs_fn(sunrealtype t, N_Vector y, N_Vector ydot, void* user) {
+  static_cast<Problem*>(user)->evaluate(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
+  return 0;
+}
+
+int root_fn(sunrealtype t, N_Vector y, sunrealtype* g, void* user) {
+  Problem& P = *static_cast<Problem*>(user);
+  P.evaluate(t, N_VGetArrayPointer(y), P.scratch.data());
+  P.roots(N_VGetArrayPointer(y), g);
   return 0;
 }
 
@@ -51,23 +399,83 @@ void check(int flag, const char* what) {
   if (flag < 0) throw std::runtime_error(std::string("CVODE: ") + what + " failed (flag " + std::to_string(flag) + ")");
 }
 
+// What the reference does not cover, named before it starts.
+void check_coverage(const System& s, const ForceKernel& contacts) {
+  if (s.clumps.size() > 0) throw std::runtime_error("reference integrator: clumps are not covered");
+  if (contacts.name() != "hertz_mindlin+rolling:none")
+    throw std::runtime_error("reference integrator: covers the hertz_mindlin law without rolling friction, not " +
+                             contacts.name());
+  for (std::size_t w = 0; w < s.walls.size(); ++w) {
+    if (s.wall_contacts[w].particle.empty()) continue;
+    const Wall& wall = s.walls[w];
+    if (wall.type != Wall::Type::Plane || norm2(wall.velocity) > 0 || !wall.motion.stages.empty())
+      throw std::runtime_error("reference integrator: wall '" + wall.name + "' must be a plane at rest");
+  }
+}
+
 }  // namespace
 
-ReferenceReport integrate_reference(System& s, ForceKernel& contacts, BondKernel* bonds, double t_end, double rtol) {
+ReferenceReport integrate_reference(System& s, ForceKernel& contacts, BondKernel* bonds, double t_end, double rtol,
+                                    bool clip_attractive) {
   const std::size_t n = s.p.size();
   const double dt_saved = s.dt;
-  s.dt = 0;  // no history increments inside the right-hand side
+  s.dt = 0;  // the kernels add no history increment: the history is CVODE's
   rebuild_neighbors(s);
+  check_coverage(s, contacts);
+
+  Problem P;
+  P.s = &s;
+  P.contacts = &contacts;
+  P.bonds = bonds;
+  P.plastic = bonds && bonds->name() == "elastic_plastic";
+  P.nm = int(s.materials.size());
+  P.prm.resize(std::size_t(P.nm) * P.nm);
+  for (int a = 0; a < P.nm; ++a)
+    for (int b = 0; b < P.nm; ++b)
+      P.prm[a * P.nm + b] = HertzMindlin::make(s.materials[a], s.materials[b], s.interactions.get(a, b), clip_attractive);
+  for (std::size_t k = 0; k < s.pairs.size(); ++k) {
+    ContactSlot c;
+    c.i = s.pairs.first[k];
+    c.j = s.pairs.second[k];
+    c.index = int(k);
+    c.prm = s.p.material[c.i] * P.nm + s.p.material[c.j];
+    c.bonded = !s.pairs.bond.empty() && s.pairs.bond[k] >= 0 && !s.bonds.broken[s.pairs.bond[k]];
+    P.cs.push_back(c);
+  }
+  for (std::size_t w = 0; w < s.walls.size(); ++w)
+    for (std::size_t m = 0; m < s.wall_contacts[w].particle.size(); ++m) {
+      ContactSlot c;
+      c.i = s.wall_contacts[w].particle[m];
+      c.wall = int(w);
+      c.index = int(m);
+      c.prm = s.p.material[c.i] * P.nm + s.walls[w].material;
+      P.cs.push_back(c);
+    }
+  P.bs.resize(bonds ? s.bonds.size() : 0);
+  P.n = n;
+  P.off_xi = 9 * n;
+  P.off_bond = P.off_xi + 3 * P.cs.size();
+  P.size = P.off_bond + 10 * P.bs.size();
+  P.scratch.assign(P.size, 0.0);
+  P.tau = 1e-9 * std::max(t_end - s.time, 1e-300);
+
   SUNContext ctx = nullptr;
   check(SUNContext_Create(nullptr, &ctx), "SUNContext_Create");
-  N_Vector y = N_VNew_Serial(sunindextype(9 * n), ctx);
-  N_Vector atol = N_VNew_Serial(sunindextype(9 * n), ctx);
+  N_Vector y = N_VNew_Serial(sunindextype(P.size), ctx);
+  N_Vector atol = N_VNew_Serial(sunindextype(P.size), ctx);
   double* Y = N_VGetArrayPointer(y);
   double* A = N_VGetArrayPointer(atol);
-  // Absolute tolerances scaled to each block: positions by the smallest radius, velocities by the
-  // largest speed (or 1 mm/s), angular velocities by that over the smallest radius.
-  double rmin = 1e300, vmax = 1e-3;
+  // Absolute tolerances scaled to each block: positions and history displacements by the smallest
+  // radius (history by 1e-4 of it: it is a small fraction of a radius), velocities by the largest
+  // speed (or 1 mm/s), angular velocities by that over the smallest radius, moments by a bond's
+  // moment at a milliradian, plastic strains by 1e-3.
+  double rmin = 1e300, vmax = 1e-3, mscale = 1e300;
   for (std::size_t i = 0; i < n; ++i) rmin = std::min(rmin, s.p.r[i]), vmax = std::max(vmax, norm(s.p.v[i]));
+  for (std::size_t k = 0; k < P.bs.size(); ++k) {
+    const BondMaterialData& m = s.bond_materials[s.bonds.material[k]];
+    const BondGeometry g = BondGeometry::of(s.bonds.diameter[k], s.bonds.length0[k]);
+    mscale = std::min(mscale, 1e-3 * m.young * g.I / g.L0);
+  }
   for (std::size_t i = 0; i < n; ++i)
     for (int c = 0; c < 3; ++c) {
       Y[3 * i + c] = s.p.x[i][c];
@@ -77,43 +485,94 @@ ReferenceReport integrate_reference(System& s, ForceKernel& contacts, BondKernel
       A[3 * n + 3 * i + c] = rtol * vmax;
       A[6 * n + 3 * i + c] = rtol * vmax / rmin;
     }
-  Problem P{&s, &contacts, bonds};
+  for (std::size_t q = 0; q < P.cs.size(); ++q) {
+    put(Y, P.off_xi + 3 * q, P.history(P.cs[q]).xi);
+    put(A, P.off_xi + 3 * q, Vec3{1, 1, 1} * (rtol * 1e-4 * rmin));
+  }
+  for (std::size_t k = 0; k < P.bs.size(); ++k) {
+    const std::size_t o = P.off_bond + 10 * k;
+    put(Y, o, s.bonds.tangential[k]);
+    put(Y, o + 3, s.bonds.torsion[k]);
+    put(Y, o + 6, s.bonds.bending[k]);
+    Y[o + 9] = s.bonds.plastic_strain[k];
+    for (int m = 0; m < 9; ++m) A[o + m] = m < 3 ? rtol * 1e-4 * rmin : rtol * mscale;
+    A[o + 9] = rtol * 1e-3;
+  }
+  // The modes at the start: an evaluation gives the kinematics, then each contact and bond is
+  // classified as if it had just reached its present state.
+  const int nroots = int(3 * (P.cs.size() + P.bs.size()));
+  std::vector<int> found(std::size_t(std::max(nroots, 1)), 0);
+  ReferenceReport rep;
+  P.evaluate(s.time, Y, P.scratch.data());
+  P.switch_modes(Y, found.data(), rep);
+  rep = ReferenceReport{};  // the start's classification is not a switch
+
   void* mem = CVodeCreate(CV_ADAMS, ctx);
   SUNNonlinearSolver nls = nullptr;
-  ReferenceReport rep;
-  try {
-    if (!mem) throw std::runtime_error("CVODE: CVodeCreate failed");
-    check(CVodeInit(mem, rhs, s.time, y), "CVodeInit");
-    check(CVodeSVtolerances(mem, rtol, atol), "CVodeSVtolerances");
-    check(CVodeSetUserData(mem, &P), "CVodeSetUserData");
-    check(CVodeSetMaxNumSteps(mem, 10000000), "CVodeSetMaxNumSteps");
-    // Non-stiff: Adams with fixed-point iteration, no Jacobian needed.
-    nls = SUNNonlinSol_FixedPoint(y, 0, ctx);
-    check(CVodeSetNonlinearSolver(mem, nls), "CVodeSetNonlinearSolver");
-    check(CVodeSetStopTime(mem, t_end), "CVodeSetStopTime");
-    sunrealtype t = s.time;
-    check(CVode(mem, t_end, y, &t, CV_NORMAL), "CVode");
-    long nst = 0;
-    CVodeGetNumSteps(mem, &nst);
-    rep.steps = nst;
-    rep.rhs_evaluations = P.rhs;
-    rhs(t, y, atol, &P);  // leaves s at the final state, with its forces
-    s.time = t;
-  } catch (...) {
+  auto release = [&] {
     if (mem) CVodeFree(&mem);
     if (nls) SUNNonlinSolFree(nls);
     N_VDestroy(y);
     N_VDestroy(atol);
     SUNContext_Free(&ctx);
     s.dt = dt_saved;
+  };
+  try {
+    if (!mem) throw std::runtime_error("CVODE: CVodeCreate failed");
+    check(CVodeInit(mem, rhs_fn, s.time, y), "CVodeInit");
+    check(CVodeSVtolerances(mem, rtol, atol), "CVodeSVtolerances");
+    check(CVodeSetUserData(mem, &P), "CVodeSetUserData");
+    check(CVodeSetMaxNumSteps(mem, 10000000), "CVodeSetMaxNumSteps");
+    // Non-stiff: Adams with fixed-point iteration, no Jacobian needed.
+    nls = SUNNonlinSol_FixedPoint(y, 0, ctx);
+    check(CVodeSetNonlinearSolver(mem, nls), "CVodeSetNonlinearSolver");
+    if (nroots > 0) check(CVodeRootInit(mem, nroots, root_fn), "CVodeRootInit");
+    sunrealtype t = s.time;
+    while (true) {
+      check(CVodeSetStopTime(mem, t_end), "CVodeSetStopTime");
+      const int flag = CVode(mem, t_end, y, &t, CV_NORMAL);
+      check(flag, "CVode");
+      long nst = 0;
+      CVodeGetNumSteps(mem, &nst);
+      if (flag != CV_ROOT_RETURN || t >= t_end) {
+        rep.steps += nst;
+        break;
+      }
+      // A switch: refresh the kinematics at the root, change the modes, restart from here.
+      check(CVodeGetRootInfo(mem, found.data()), "CVodeGetRootInfo");
+      P.evaluate(t, Y, P.scratch.data());
+      if (std::getenv("GP_REFERENCE_TRACE")) {
+        std::fprintf(stderr, "t = %.9e:", t);
+        for (int r = 0; r < nroots; ++r)
+          if (found[r]) std::fprintf(stderr, " root %d (%+d)", r, found[r]);
+        std::fprintf(stderr, "\n");
+      }
+      P.switch_modes(Y, found.data(), rep);
+      rep.steps += nst;
+      check(CVodeReInit(mem, t, y), "CVodeReInit");
+    }
+    rep.rhs_evaluations = P.rhs;
+    // Leave s at the final state with its forces, and the history as the explicit code keeps it.
+    P.evaluate(t, Y, P.scratch.data());
+    for (std::size_t q = 0; q < P.cs.size(); ++q) {
+      const ContactSlot& c = P.cs[q];
+      const bool loaded = c.mode == Friction::Stick || c.mode == Friction::Slide;
+      P.history(c).xi = loaded && c.touching && !c.bonded ? get(Y, P.off_xi + 3 * q) : Vec3{};
+    }
+    // The bonds' history as CVODE has it (the kernel's own return mapping wrote its copy over it).
+    for (std::size_t k = 0; k < P.bs.size(); ++k) {
+      const std::size_t o = P.off_bond + 10 * k;
+      s.bonds.tangential[k] = get(Y, o);
+      s.bonds.torsion[k] = get(Y, o + 3);
+      s.bonds.bending[k] = get(Y, o + 6);
+      s.bonds.plastic_strain[k] = Y[o + 9];
+    }
+    s.time = t;
+  } catch (...) {
+    release();
     throw;
   }
-  CVodeFree(&mem);
-  SUNNonlinSolFree(nls);
-  N_VDestroy(y);
-  N_VDestroy(atol);
-  SUNContext_Free(&ctx);
-  s.dt = dt_saved;
+  release();
   return rep;
 }
 

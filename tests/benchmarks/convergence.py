@@ -2,7 +2,10 @@
 """Order of convergence of granupress's integrator against SUNDIALS CVODE reference solutions.
 
 Runs the reference tests (tests/models/test_reference_solutions.cpp) with GP_CONVERGENCE_CSV set,
-then plots error against time step on log-log axes with slopes 1 and 2 for comparison.
+then plots error against time step on log-log axes with slopes 1 and 2 for comparison. The cases
+with history (friction, elastic-plastic bonds) measure the state error: the largest of position
+error over travel, velocity error and r |dw| over the initial speed (and, for the granule, the
+plastic strains' error over the largest plastic strain).
     tests/benchmarks/convergence.py BUILD_DIR OUT_DIR
 Writes OUT_DIR/convergence.csv and OUT_DIR/convergence.png; prints the fitted orders.
 """
@@ -28,8 +31,11 @@ cases = {}
 for row in csv.DictReader(open(path)):
     cases.setdefault(row["case"], []).append((float(row["fraction_of_limit"]), float(row["relative_error"])))
 labels = {"bonded_chain": "bonded chain, axial (smooth forces)", "hertz_impact_e1": "Hertz impact, e = 1",
-          "hertz_impact_e0.5": "Hertz impact, e = 0.5 (viscous damping)"}
-fig, ax = plt.subplots(figsize=(6.4, 4.8))
+          "hertz_impact_e0.5": "Hertz impact, e = 0.5 (viscous damping)",
+          "oblique_friction_e1": "oblique impact, friction 0.3, e = 1 (stick, slide)",
+          "oblique_friction_e0.5": "oblique impact, friction 0.3, e = 0.5",
+          "bonded_granule_plastic": "bonded granule on a wall (bonds yield, unload)"}
+fig, ax = plt.subplots(figsize=(7.2, 5.4))
 for name, pts in cases.items():
     f, e = np.array(pts).T
     order = np.polyfit(np.log(f), np.log(e), 1)[0]
@@ -39,7 +45,7 @@ f = np.array([0.0125, 0.8])
 for p, style in ((1, ":"), (2, "--")):
     ax.loglog(f, 1e-3 * (f / 0.1) ** p, "k" + style, lw=0.8, label=f"slope {p}")
 ax.set_xlabel("time step / stable limit")
-ax.set_ylabel("position error / distance travelled")
+ax.set_ylabel("error (position / travel; with history: state, see the test)")
 ax.set_title("velocity Verlet against CVODE (same force code)")
 ax.grid(True, which="both", alpha=0.3)
 ax.legend(fontsize=8)

@@ -330,6 +330,7 @@ TEST_CASE("Bonded pairs exchange no contact force, a broken bond becomes a conta
   start(s, *ck, 0.2 * R);
   bk->compute(s);
   CHECK(norm(s.p.f[0]) < 1e-12);  // overlapping, but bonded: no contact force, and the bond is unstrained
+  CHECK(ck->contact_energy(s) == 0.0);  // nor contact energy (the energy balance counts the bond's instead)
   // Pull them apart fast enough to break the bond within a few steps: the contact pushes back at once.
   s.p.v[0] = {-2.0, 0, 0};
   s.p.v[1] = {2.0, 0, 0};
@@ -344,6 +345,7 @@ TEST_CASE("Bonded pairs exchange no contact force, a broken bond becomes a conta
   CHECK(s.search.rebuilds == rebuilds);
   CHECK(norm(s.p.x[1] - s.p.x[0]) < 2 * R);
   CHECK(s.p.f[1].x > 0);
+  CHECK(ck->contact_energy(s) > 0);  // the broken pair's overlap now stores contact energy
 }
 
 namespace {
