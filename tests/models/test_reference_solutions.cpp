@@ -26,30 +26,45 @@ struct Point {
   double fraction, dt, error;
 };
 
-double slope(const std::vector<Point>& pts) {  // least squares of log error on log dt
-  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+// Least-squares slope of log error on log dt, over the points at or below fmax of the limit (the
+// coarser points of the table lie before the asymptotic range).
+double slope(const std::vector<Point>& pts, double fmax = 0.8) {
+  double sx = 0, sy = 0, sxx = 0, sxy = 0, n = 0;
   for (const auto& p : pts) {
+    if (p.fraction > fmax * 1.01) continue;
     const double x = std::log(p.dt), y = std::log(p.error);
-    sx += x; sy += y; sxx += x * x; sxy += x * y;
+    sx += x; sy += y; sxx += x * x; sxy += x * y; n += 1;
   }
-  const double n = double(pts.size());
   return (n * sxy - sx * sy) / (n * sxx - sx * sx);
 }
 
-void record(const std::string& name, const std::vector<Point>& pts) {
+// The point nearest to fraction f of the limit.
+Point at(const std::vector<Point>& pts, double f) {
+  Point best = pts.front();
+  for (const auto& p : pts)
+    if (std::abs(std::log(p.fraction / f)) < std::abs(std::log(best.fraction / f))) best = p;
+  return best;
+}
+
+void record(const std::string& name, const std::vector<Point>& pts, double fmax = 0.8) {
   const char* path = std::getenv("GP_CONVERGENCE_CSV");
   if (!path) return;
   const bool fresh = !std::ifstream(path).good();
   std::ofstream o(path, std::ios::app);
-  if (fresh) o << "case,fraction_of_limit,dt_s,relative_error\n";
+  if (fresh) o << "case,fraction_of_limit,dt_s,relative_error,in_fit\n";
   o.precision(10);
-  for (const auto& p : pts) o << name << "," << p.fraction << "," << p.dt << "," << p.error << "\n";
+  for (const auto& p : pts)
+    o << name << "," << p.fraction << "," << p.dt << "," << p.error << "," << (p.fraction <= fmax * 1.01) << "\n";
 }
 
 // Largest position error over particles, relative to `scale`.
 double position_error(const System& a, const System& b, double scale) {
   double e = 0;
-  for (std::size_t i = 0; i < a.p.size(); ++i) e = std::max(e, norm(a.p.x[i] - b.p.x[i]));
+  for (std::size_t i = 0; i < a.p.size(); ++i) {
+    const double d = norm(a.p.x[i] - b.p.x[i]);
+    if (!std::isfinite(d)) return INFINITY;  // std::max would drop a NaN
+    e = std::max(e, d);
+  }
   return e / scale;
 }
 
@@ -97,6 +112,7 @@ double state_error(const System& a, const System& ref, const StateScale& sc) {
     e = std::max(e, norm(a.p.x[i] - ref.p.x[i]) / sc.travel);
     e = std::max(e, norm(a.p.v[i] - ref.p.v[i]) / sc.speed);
     e = std::max(e, ref.p.r[i] * norm(a.p.w[i] - ref.p.w[i]) / sc.speed);
+    if (!std::isfinite(norm(a.p.x[i]) + norm(a.p.v[i]) + norm(a.p.w[i]))) return INFINITY;
   }
   return e;
 }
@@ -215,13 +231,13 @@ TEST_CASE("Bonded chain vibrating along its axis: velocity Verlet converges with
   // About three periods of the fastest mode: long runs at coarse steps leave the asymptotic regime
   // (the phase error of velocity Verlet, (w dt)^2 w t / 24, passes a radian).
   const double t_end = 20 * limit;
-  const auto pts = study(chain, true, limit, t_end, {0.2, 0.1, 0.05, 0.025, 0.0125});
-  record("bonded_chain", pts);
-  const double p = slope(pts);
+  const auto pts = study(chain, true, limit, t_end, {0.3, 0.2, 0.1, 0.05, 0.025, 0.0125});
+  record("bonded_chain", pts, 0.2);
+  const double p = slope(pts, 0.2);
   for (const auto& q : pts) WARN("bonded chain: dt = " << q.fraction << " of the bond step, error " << q.error);
   INFO("order " << p);
   CHECK(p == Approx(2.0).margin(0.1));
-  CHECK(pts[0].error < 0.01);  // at 0.2 of the bond step (measured 0.47 % of the travel after three fastest periods)
+  CHECK(at(pts, 0.2).error < 0.01);  // at 0.2 of the bond step (measured 0.47 % of the travel after three fastest periods)
 }
 
 TEST_CASE("Head-on Hertz impact: convergence to the CVODE solution, undamped and damped", "[reference][sundials][hertz]") {
@@ -230,7 +246,7 @@ TEST_CASE("Head-on Hertz impact: convergence to the CVODE solution, undamped and
     auto k = kernel(s);
     const double tc = k->min_contact_time(s, 0.4);
     const double limit = std::min(rayleigh_time_step(s), tc / 10);
-    const auto pts = study([e] { return impact(e); }, false, limit, 2.0 * tc, {0.8, 0.4, 0.2, 0.1, 0.05, 0.025});
+    const auto pts = study([e] { return impact(e); }, false, limit, 2.0 * tc, {1.0, 0.8, 0.4, 0.3, 0.2, 0.1, 0.05, 0.025});
     record(e == 1.0 ? "hertz_impact_e1" : "hertz_impact_e0.5", pts);
     const double p = slope(pts);
     for (const auto& q : pts) WARN("Hertz impact e = " << e << ": dt = " << q.fraction << " of the limit, error " << q.error);
@@ -239,7 +255,7 @@ TEST_CASE("Head-on Hertz impact: convergence to the CVODE solution, undamped and
     // force uses the half-step velocity, which makes it first order.
     if (e == 1.0) CHECK(p > 1.8);
     else CHECK(p > 0.9);
-    CHECK(pts[2].error < 1e-2);  // at 0.2 of the limit (the scenes' default): under 1 % of the travel
+    CHECK(at(pts, 0.3).error < 1e-2);  // at 0.3 of the limit (most scenes' setting): under 1 % of the travel
   }
 }
 
@@ -281,7 +297,7 @@ TEST_CASE("Oblique Hertz-Mindlin impact with friction: stick, slide and the CVOD
     double travel = 0;
     for (std::size_t i = 0; i < 2; ++i) travel = std::max(travel, norm(ref.p.x[i] - s0.p.x[i]));
     const StateScale sc{travel, 0.2};
-    const auto pts = explicit_runs([e] { return oblique(e); }, "", limit, t_end, {0.8, 0.4, 0.2, 0.1, 0.05, 0.025},
+    const auto pts = explicit_runs([e] { return oblique(e); }, "", limit, t_end, {1.0, 0.8, 0.4, 0.3, 0.2, 0.1, 0.05, 0.025},
                                    [&](const System& s) { return state_error(s, ref, sc); });
     record(e == 1.0 ? "oblique_friction_e1" : "oblique_friction_e0.5", pts);
     const double p = slope(pts);
@@ -289,7 +305,7 @@ TEST_CASE("Oblique Hertz-Mindlin impact with friction: stick, slide and the CVOD
     INFO("order " << p);
     // The stick-slip switch is met at a step boundary, not at its time: first order at least.
     CHECK(p > 0.9);
-    CHECK(pts[2].error < 1e-2);  // at 0.2 of the limit (the scenes' default)
+    CHECK(at(pts, 0.3).error < 1e-2);  // at 0.3 of the limit (most scenes' setting)
   }
 }
 
@@ -351,7 +367,7 @@ TEST_CASE("Bonded granule loaded against a wall and unloaded: elastic-plastic bo
   for (std::size_t i = 0; i < ref.p.size(); ++i) travel = std::max(travel, norm(ref.p.x[i] - s0.p.x[i]));
   const StateScale sc{travel, 0.5};
   // Error: the state error, or the plastic strains' error relative to the largest, whichever is larger.
-  const auto pts = explicit_runs(granule, "elastic_plastic", limit, t_end, {0.8, 0.4, 0.2, 0.1, 0.05, 0.025},
+  const auto pts = explicit_runs(granule, "elastic_plastic", limit, t_end, {1.0, 0.8, 0.4, 0.3, 0.2, 0.1, 0.05, 0.025},
                                  [&](const System& s) {
                                    double ep = 0;
                                    for (std::size_t k = 0; k < s.bonds.size(); ++k)
@@ -363,6 +379,6 @@ TEST_CASE("Bonded granule loaded against a wall and unloaded: elastic-plastic bo
   for (const auto& q : pts) WARN("bonded granule: dt = " << q.fraction << " of the limit, error " << q.error);
   INFO("order " << p);
   CHECK(p > 0.9);
-  CHECK(pts[2].error < 1e-2);  // at 0.2 of the limit (measured 0.39 %)
+  CHECK(at(pts, 0.3).error < 1e-2);  // at 0.3 of the limit (most scenes' setting)
 }
 
