@@ -382,3 +382,33 @@ TEST_CASE("Bonded granule loaded against a wall and unloaded: elastic-plastic bo
   CHECK(at(pts, 0.3).error < 1e-2);  // at 0.3 of the limit (most scenes' setting)
 }
 
+
+// Hidden (not in ctest): is CVODE worth offering as a scene integrator? Force evaluations and
+// error of CVODE at loose tolerances and of the explicit code at several steps, on the granule.
+//   build/tests/test_reference "[cost]"
+TEST_CASE("Cost of CVODE against the explicit integrator at equal error, bonded granule", "[.][cost]") {
+  const System s0 = granule();
+  const double t_end = 10e-6;
+  ReferenceReport rep;
+  const System ref = reference_of(granule(), "elastic_plastic", t_end, rep);
+  double travel = 0;
+  for (std::size_t i = 0; i < ref.p.size(); ++i) travel = std::max(travel, norm(ref.p.x[i] - s0.p.x[i]));
+  const StateScale sc{travel, 0.5};
+  for (double rt : {1e-4, 1e-6, 1e-8}) {
+    System loose = granule();
+    auto kl = kernel(loose);
+    auto bl = make_bond_kernel("elastic_plastic");
+    const ReferenceReport r = integrate_reference(loose, *kl, bl.get(), t_end, rt);
+    WARN("CVODE rtol " << rt << ": " << r.steps << " steps, " << r.rhs_evaluations
+                       << " force evaluations (right-hand sides and root functions), " << r.events()
+                       << " restarts; state error " << state_error(loose, ref, sc));
+  }
+  auto k0 = kernel(s0);
+  const double limit = std::min({rayleigh_time_step(s0), k0->min_contact_time(s0, 0.6) / 10, bond_time_steps(s0).axial,
+                                 bond_time_steps(s0).rotational});
+  const std::vector<double> fractions{0.3, 0.1, 0.05, 0.01};
+  const auto pts = explicit_runs(granule, "elastic_plastic", limit, t_end, fractions,
+                                 [&](const System& s) { return state_error(s, ref, sc); });
+  for (const auto& p : pts)
+    WARN("explicit at " << p.fraction << " of the limit: " << std::lround(t_end / p.dt) << " force evaluations; state error " << p.error);
+}
