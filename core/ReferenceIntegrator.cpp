@@ -55,7 +55,7 @@ struct ContactSlot {
   ContactKinematics k{};
   Vec3 ndot;
   bool touching = false;
-  double c = 0, c_dot = 0, fn_raw = 0, vn_dot = 0;
+  double c = 0, c_dot = 0, fn_raw = 0, fn_scale = 0, vn_dot = 0;  // fn_scale: |elastic| + |damping| part of Fn
 };
 
 struct BondSlot {
@@ -87,6 +87,7 @@ struct Problem {
   std::size_t n = 0, off_xi = 0, off_bond = 0, size = 0;
   std::vector<double> scratch;
   double tau = 0;  // a contact that starts with c > |vt| tau sticks (see enter)
+  double rate_scale = 0;  // the largest bond strain rate at the last restart (the scale of the unloading switch)
   long rhs = 0;
 
   ContactState& history(const ContactSlot& q) {
@@ -149,9 +150,11 @@ struct Problem {
       geometry(c);
       ContactState& st = history(c);
       st = ContactState{};
-      c.c = c.c_dot = c.fn_raw = 0;
+      c.c = c.c_dot = c.fn_raw = c.fn_scale = 0;
       if (c.bonded || !c.touching) continue;
       HertzMindlin::slip_limit(prm[c.prm], c.k, 0.0, c.c, c.c_dot, c.fn_raw);
+      const double fn_el = 4.0 / 3.0 * prm[c.prm].estar * std::sqrt(c.k.rstar) * c.k.delta * std::sqrt(c.k.delta);
+      c.fn_scale = fn_el + std::abs(c.fn_raw - fn_el);
       const Vec3 xi = get(Y, off_xi + 3 * q);
       switch (c.mode) {
         case Friction::Stick: st.xi = xi; break;
@@ -196,14 +199,14 @@ struct Problem {
         HertzMindlin::slip_limit(prm[c.prm], c.k, c.vn_dot, c.c, c.c_dot, c.fn_raw);
         const Vec3 xi = get(Y, off_xi + 3 * q);
         const Vec3 turn = c.k.n * dot(xi, c.ndot);
-        if (c.mode == Friction::Stick || c.mode == Friction::Slide) {
-          // On the cap the outward rate is c' (the trial is shortened back to c), unless vt grows |xi|
-          // more slowly than that: then it sticks. Taking the smaller of the two also covers a switch
-          // CVODE cannot see (a root function that starts at zero and leaves it the wrong way).
+        if (c.mode == Friction::Stick) {
+          rate = c.k.vt - turn;
+        } else if (c.mode == Friction::Slide) {
+          // On the cap the outward rate is c' (the trial is shortened back to c every step), unless
+          // vt grows |xi| more slowly than that, which is sticking (the switch's root is a little later).
           const Vec3 h = direction(xi, c.k.vt);
           const double vr = dot(c.k.vt, h);
-          const bool on_cap = c.mode == Friction::Slide || norm(xi) >= c.c;
-          rate = c.k.vt + h * ((on_cap ? std::min(vr, c.c_dot) : vr) - vr) - turn;
+          rate = c.k.vt + h * (std::min(vr, c.c_dot) - vr) - turn;
         }
       }
       put(D, off_xi + 3 * q, rate);
@@ -226,20 +229,63 @@ struct Problem {
       const Vec3 T = get(Y, o), Q = get(Y, o + 3), B = get(Y, o + 6);
       Vec3 dT = cross(omega, T) + kk.vt;
       const double cap = mat.tangential_yield * b.length0[k] / mat.shear();  // |T| at tau_y
-      if (plastic && (bs[k].tangential == Friction::Slide || norm(T) >= cap)) {
+      if (plastic && bs[k].tangential == Friction::Slide) {
         const Vec3 h = direction(T, kk.vt);
         dT -= h * std::max(dot(kk.vt, h), 0.0);  // on the cap: no outward growth
       }
       put(D, o, dT);
       put(D, o + 3, cross(omega, Q) - kk.wn * (mat.shear() * g.J / g.L0));
       put(D, o + 6, cross(omega, B) - kk.wt * (mat.young * g.I / g.L0));
-      // Plastic flow only outward from the yield surface (the max/min also covers a missed switch).
-      const double rate = bs[k].strain_rate, trial = mat.young * (kk.strain - Y[o + 9]);
-      const bool tension = bs[k].normal == Normal::YieldTension || (plastic && trial > mat.yield_strength);
-      const bool compression = bs[k].normal == Normal::YieldCompression ||
-                               (plastic && trial < -mat.compression_yield_ratio * mat.yield_strength);
-      D[o + 9] = tension ? std::max(rate, 0.0) : (compression ? std::min(rate, 0.0) : 0.0);
+      // Plastic flow only outward from the yield surface (until the unloading switch, a little later).
+      const double rate = bs[k].strain_rate;
+      const Normal nm = bs[k].normal;
+      D[o + 9] = nm == Normal::YieldTension ? std::max(rate, 0.0) : (nm == Normal::YieldCompression ? std::min(rate, 0.0) : 0.0);
     }
+  }
+
+  // The switch functions: a mode is left when its G falls below zero; S is G's scale. The root
+  // functions are G + 2 kTol S (a switch is taken a hair late) and switch_modes takes, at every
+  // restart, every switch with G <= kTol S. So after a switch the new mode's root function starts
+  // clearly above zero, even at a graze (|xi| touching c while vt . xh = c'), where it would
+  // otherwise start at zero and CVODE would not see it leave.
+  static constexpr double kTol = 1e-9;
+  struct Switch {
+    double G = 1, S = 0;
+    double root() const { return G + 2 * kTol * S; }
+    bool near() const { return G <= kTol * S; }
+  };
+  Switch contact_switch(const ContactSlot& c, const Vec3& xi) const {
+    if (c.mode == Friction::Stick) return {c.c - norm(xi), c.c};
+    if (c.mode == Friction::Slide && c.touching) {
+      const double vr = dot(c.k.vt, direction(xi, c.k.vt));
+      return {vr - c.c_dot, std::abs(vr) + std::abs(c.c_dot)};
+    }
+    return {};
+  }
+  double bond_cap(std::size_t k) const {  // |T| at tau_y
+    const BondMaterialData& m = s->bond_materials[s->bonds.material[k]];
+    return m.tangential_yield * s->bonds.length0[k] / m.shear();
+  }
+  Switch tangential_switch(std::size_t k, const Vec3& T) const {
+    const double cap = bond_cap(k);
+    if (!finite(cap)) return {};
+    if (bs[k].tangential == Friction::Stick) return {cap - norm(T), cap};
+    return {dot(bs[k].k.vt, direction(T, bs[k].k.vt)), norm(bs[k].k.vt)};
+  }
+  // tension: the switch out of the elastic range towards tension yield (or out of tension yield);
+  // otherwise towards compression yield (or out of it).
+  Switch normal_switch(std::size_t k, double plastic_strain, bool tension) const {
+    const BondMaterialData& m = s->bond_materials[s->bonds.material[k]];
+    const double trial = m.young * (bs[k].k.strain - plastic_strain);
+    const double sy_t = m.yield_strength, sy_c = m.compression_yield_ratio * m.yield_strength;
+    switch (bs[k].normal) {
+      case Normal::Elastic:
+        if (tension) return finite(sy_t) ? Switch{sy_t - trial, sy_t} : Switch{};
+        return finite(sy_c) ? Switch{trial + sy_c, sy_c} : Switch{};
+      case Normal::YieldTension: return tension ? Switch{bs[k].strain_rate, rate_scale} : Switch{};
+      case Normal::YieldCompression: return tension ? Switch{-bs[k].strain_rate, rate_scale} : Switch{};
+    }
+    return {};
   }
 
   // Three root functions per contact slot, then three per bond (each sign change is a switch).
@@ -247,35 +293,28 @@ struct Problem {
     for (std::size_t q = 0; q < cs.size(); ++q) {
       const ContactSlot& c = cs[q];
       double* gq = g + 3 * q;
-      gq[0] = c.bonded ? 1.0 : c.k.delta;  // onset (up) and end (down)
+      // Onset (up) at delta = +near, end (down) at delta = -near: a restart never sits on a zero.
+      const double near = kTol * c.k.rstar;
+      gq[0] = c.bonded ? 1.0 : (c.mode == Friction::Out ? c.k.delta - near : c.k.delta + near);
       gq[1] = 1.0;                          // stick -> slide, slide -> stick (down)
       gq[2] = 1.0;                          // Fn through zero: loose (down), loaded again (up)
       if (c.bonded || c.mode == Friction::Out) continue;
-      const Vec3 xi = get(Y, off_xi + 3 * q);
-      if (c.mode == Friction::Stick) gq[1] = c.c - norm(xi);
-      if (c.mode == Friction::Slide && c.touching) gq[1] = dot(c.k.vt, direction(xi, c.k.vt)) - c.c_dot;
-      gq[2] = c.touching ? c.fn_raw : c.k.delta;  // both zero at delta = 0: continuous
+      gq[1] = contact_switch(c, get(Y, off_xi + 3 * q)).root();
+      // Fn through zero, offset like the other switches (down while loaded, up while loose). Not
+      // touching yet (or any more), it keeps its sign: Fn -> 0 as delta -> 0 meets it without a crossing.
+      const double off = 2 * kTol * c.fn_scale;
+      if (c.mode == Friction::Loose) gq[2] = c.touching ? c.fn_raw - off : -1.0;
+      else gq[2] = c.touching ? c.fn_raw + off : 1.0;
     }
     const BondList& b = s->bonds;
     for (std::size_t k = 0; k < bs.size(); ++k) {
       double* gk = g + 3 * cs.size() + 3 * k;
       gk[0] = gk[1] = gk[2] = 1.0;
       if (!plastic || b.broken[k]) continue;
-      const BondMaterialData& mat = s->bond_materials[b.material[k]];
       const std::size_t o = off_bond + 10 * k;
-      const double cap = mat.tangential_yield * b.length0[k] / mat.shear();  // |T| at tau_y
-      const Vec3 T = get(Y, o);
-      if (finite(cap)) gk[0] = bs[k].tangential == Friction::Stick ? cap - norm(T) : dot(bs[k].k.vt, direction(T, bs[k].k.vt));
-      const double trial = mat.young * (bs[k].k.strain - Y[o + 9]);
-      const double sy_t = mat.yield_strength, sy_c = mat.compression_yield_ratio * mat.yield_strength;
-      switch (bs[k].normal) {
-        case Normal::Elastic:
-          if (finite(sy_t)) gk[1] = sy_t - trial;
-          if (finite(sy_c)) gk[2] = trial + sy_c;
-          break;
-        case Normal::YieldTension: gk[1] = bs[k].strain_rate; break;
-        case Normal::YieldCompression: gk[1] = -bs[k].strain_rate; break;
-      }
+      gk[0] = tangential_switch(k, get(Y, o)).root();
+      gk[1] = normal_switch(k, Y[o + 9], true).root();
+      gk[2] = normal_switch(k, Y[o + 9], false).root();
     }
   }
 
@@ -309,7 +348,6 @@ struct Problem {
   // step (the symmetric contacts and bonds of a regular granule) are otherwise lost: after the
   // restart, a root function that has already changed sign does not count as crossing.
   void switch_modes(double* Y, const int* found, ReferenceReport& rep) {
-    constexpr double tol = 1e-9;
     for (std::size_t q = 0; q < cs.size(); ++q) {
       ContactSlot& c = cs[q];
       if (c.bonded) continue;
@@ -317,8 +355,11 @@ struct Problem {
       double* xi = Y + off_xi + 3 * q;
       const Vec3 h = direction(get(xi, 0), c.k.vt);
       const double vr = dot(c.k.vt, h);
-      const double near = tol * c.k.rstar;
-      if (c.mode != Friction::Out && (f[0] < 0 || c.k.delta < -near)) {  // the contact ends: no history
+      const double near = kTol * c.k.rstar;
+      const Switch sw = contact_switch(c, get(xi, 0));
+      // The contact ends: no history. (A falling root of delta while approaching is CVODE meeting
+      // delta = 0 again at the onset it just restarted from, not an end.)
+      if (c.mode != Friction::Out && ((f[0] < 0 && c.k.vn <= 0) || c.k.delta < -near)) {
         c.mode = Friction::Out;
         put(xi, 0, Vec3{});
         ++rep.contact_ends;
@@ -326,25 +367,28 @@ struct Problem {
                  (f[0] > 0 || (c.k.delta > -near && c.k.vn > 0) || (c.touching && c.fn_raw > 0))) {
         ++rep.contact_onsets;
         enter(c, xi, rep);
-      } else if (c.mode == Friction::Out) {
-        continue;
-      } else if (c.mode != Friction::Loose && (f[2] < 0 || !(c.fn_raw > 0))) {
+      } else if (c.mode == Friction::Out || f[0] > 0) {
+        continue;  // out, or the onset of a contact this sweep already took in (it was a hair away)
+      } else if (c.mode != Friction::Loose && c.touching && c.k.delta > near &&
+                 (f[2] < 0 || c.fn_raw <= kTol * c.fn_scale)) {
         c.mode = Friction::Loose;
         put(xi, 0, Vec3{});
         ++rep.loose;
-      } else if (c.mode == Friction::Loose && (f[2] > 0 || c.fn_raw > 0)) {
+      } else if (c.mode == Friction::Loose && (f[2] > 0 || c.fn_raw > kTol * c.fn_scale)) {
         enter(c, xi, rep);
-      } else if (c.mode == Friction::Stick && (f[1] < 0 || (norm(get(xi, 0)) >= c.c * (1 - tol) && vr > c.c_dot))) {
+      } else if (!c.touching || c.k.delta <= near) {
+        continue;  // at the onset c and c' are 0/0 (or c ~ delta^-1/4 with damping): enter decided it
+      } else if (c.mode == Friction::Stick && (f[1] < 0 || (sw.near() && vr > c.c_dot))) {
         c.mode = Friction::Slide;
         ++rep.stick_to_slide;
-      } else if (c.mode == Friction::Slide && (f[1] < 0 || vr - c.c_dot <= tol * (std::abs(vr) + std::abs(c.c_dot)))) {
+      } else if (c.mode == Friction::Slide && (f[1] < 0 || sw.near())) {
         c.mode = Friction::Stick;
         put(xi, 0, h * c.c);  // on the cap exactly
         ++rep.slide_to_stick;
       }
     }
     BondList& b = s->bonds;
-    double rate_scale = 0;
+    rate_scale = 0;
     for (std::size_t k = 0; k < bs.size(); ++k) rate_scale = std::max(rate_scale, std::abs(bs[k].strain_rate));
     for (std::size_t k = 0; k < bs.size() && plastic; ++k) {
       if (b.broken[k]) continue;
@@ -352,30 +396,27 @@ struct Problem {
       const BondMaterialData& mat = s->bond_materials[b.material[k]];
       double* y = Y + off_bond + 10 * k;
       BondSlot& bk = bs[k];
-      const double cap = mat.tangential_yield * b.length0[k] / mat.shear();
       const Vec3 h = direction(get(y, 0), bk.k.vt);
-      const double vr = dot(bk.k.vt, h);
-      if (bk.tangential == Friction::Stick && finite(cap) && (f[0] < 0 || (norm(get(y, 0)) >= cap * (1 - tol) && vr > 0))) {
+      const Switch st = tangential_switch(k, get(y, 0));
+      if (bk.tangential == Friction::Stick && (f[0] < 0 || (st.near() && dot(bk.k.vt, h) > 0))) {
         bk.tangential = Friction::Slide;
         ++rep.bond_caps;
-      } else if (bk.tangential == Friction::Slide && (f[0] < 0 || vr <= tol * norm(bk.k.vt))) {
+      } else if (bk.tangential == Friction::Slide && (f[0] < 0 || st.near())) {
         bk.tangential = Friction::Stick;
-        put(y, 0, h * cap);
+        put(y, 0, h * bond_cap(k));
         ++rep.bond_cap_releases;
       }
-      const double trial = mat.young * (bk.k.strain - y[9]);
-      const double sy_t = mat.yield_strength, sy_c = mat.compression_yield_ratio * mat.yield_strength;
-      const double rate = bk.strain_rate, slow = tol * rate_scale;
-      if (bk.normal == Normal::Elastic && finite(sy_t) && (f[1] < 0 || (trial >= sy_t * (1 - tol) && rate > slow))) {
+      const Switch nt = normal_switch(k, y[9], true), nc = normal_switch(k, y[9], false);
+      const double rate = bk.strain_rate, slow = kTol * rate_scale;
+      if (bk.normal == Normal::Elastic && (f[1] < 0 || (nt.near() && rate > slow))) {
         bk.normal = Normal::YieldTension;
-        y[9] = bk.k.strain - sy_t / mat.young;  // on the yield surface exactly
+        y[9] = bk.k.strain - mat.yield_strength / mat.young;  // on the yield surface exactly
         ++rep.bond_yields;
-      } else if (bk.normal == Normal::Elastic && finite(sy_c) && (f[2] < 0 || (trial <= -sy_c * (1 - tol) && rate < -slow))) {
+      } else if (bk.normal == Normal::Elastic && (f[2] < 0 || (nc.near() && rate < -slow))) {
         bk.normal = Normal::YieldCompression;
-        y[9] = bk.k.strain + sy_c / mat.young;
+        y[9] = bk.k.strain + mat.compression_yield_ratio * mat.yield_strength / mat.young;
         ++rep.bond_yields;
-      } else if ((bk.normal == Normal::YieldTension && (f[1] < 0 || rate <= slow)) ||
-                 (bk.normal == Normal::YieldCompression && (f[1] < 0 || rate >= -slow))) {
+      } else if (bk.normal != Normal::Elastic && (f[1] < 0 || nt.near())) {
         bk.normal = Normal::Elastic;
         ++rep.bond_unloads;
       }
@@ -527,7 +568,8 @@ ReferenceReport integrate_reference(System& s, ForceKernel& contacts, BondKernel
     nls = SUNNonlinSol_FixedPoint(y, 0, ctx);
     check(CVodeSetNonlinearSolver(mem, nls), "CVodeSetNonlinearSolver");
     if (nroots > 0) check(CVodeRootInit(mem, nroots, root_fn), "CVodeRootInit");
-    sunrealtype t = s.time;
+    sunrealtype t = s.time, last_root = -1;
+    int repeats = 0;
     while (true) {
       check(CVodeSetStopTime(mem, t_end), "CVodeSetStopTime");
       const int flag = CVode(mem, t_end, y, &t, CV_NORMAL);
@@ -540,6 +582,14 @@ ReferenceReport integrate_reference(System& s, ForceKernel& contacts, BondKernel
       }
       // A switch: refresh the kinematics at the root, change the modes, restart from here.
       check(CVodeGetRootInfo(mem, found.data()), "CVodeGetRootInfo");
+      repeats = t == last_root ? repeats + 1 : 0;
+      last_root = t;
+      if (repeats > 100) {
+        int r = 0;
+        while (r < nroots && !found[r]) ++r;
+        throw std::runtime_error("reference integrator: root " + std::to_string(r) + " found 100 times at t = " +
+                                 std::to_string(t) + " s without progress (a switch that undoes itself)");
+      }
       P.evaluate(t, Y, P.scratch.data());
       if (std::getenv("GP_REFERENCE_TRACE")) {
         std::fprintf(stderr, "t = %.9e:", t);

@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <array>
 #include <fstream>
 #include <vector>
 
@@ -411,4 +412,38 @@ TEST_CASE("Cost of CVODE against the explicit integrator at equal error, bonded 
                                  [&](const System& s) { return state_error(s, ref, sc); });
   for (const auto& p : pts)
     WARN("explicit at " << p.fraction << " of the limit: " << std::lround(t_end / p.dt) << " force evaluations; state error " << p.error);
+}
+
+// The same granule at other friction coefficients, yield stresses and spins (the switches come in
+// other orders and coincidences; each of these found a defect in the reference's switching once):
+// the reference agrees with itself at a 10 x looser tolerance, and the explicit code converges to it.
+TEST_CASE("Bonded granule variants: the reference is self-consistent and the explicit integrator converges to it",
+          "[reference][sundials][bond][plastic]") {
+  // {wall and particle friction, yield stress factor, spin factor}
+  for (const auto& [mu, yield, spin] : std::vector<std::array<double, 3>>{{0.05, 1, 1}, {0.6, 0.3, 2}, {1.0, 0.7, -1.5}, {0.2, 0.2, 3}}) {
+    auto make = [mu = mu, yield = yield, spin = spin] { return granule_with(mu, yield, spin); };
+    const System s0 = make();
+    auto k0 = kernel(s0);
+    const double limit = std::min({rayleigh_time_step(s0), k0->min_contact_time(s0, 0.6) / 10, bond_time_steps(s0).axial,
+                                   bond_time_steps(s0).rotational});
+    const double t_end = 10e-6;
+    ReferenceReport rep;
+    const System ref = reference_of(make(), "elastic_plastic", t_end, rep);
+    double travel = 0;
+    for (std::size_t i = 0; i < ref.p.size(); ++i) travel = std::max(travel, norm(ref.p.x[i] - s0.p.x[i]));
+    const StateScale sc{travel, 0.5};
+    System loose = make();
+    auto kl = kernel(loose);
+    auto bl = make_bond_kernel("elastic_plastic");
+    const ReferenceReport rl = integrate_reference(loose, *kl, bl.get(), t_end, 1e-11);
+    const auto pts = explicit_runs(make, "elastic_plastic", limit, t_end, {0.025, 0.00625},
+                                   [&](const System& s) { return state_error(s, ref, sc); });
+    INFO("friction " << mu << ", yield x " << yield << ", spin x " << spin << ": " << rep.events() << " switches ("
+                     << rl.events() << " at rtol 1e-11); explicit error " << pts[0].error << " at 0.025, " << pts[1].error
+                     << " at 0.00625 of the limit");
+    CHECK(rep.bond_yields > 0);
+    CHECK(state_error(loose, ref, sc) < 1e-6);      // measured 2e-8 to 1.4e-7
+    CHECK(pts[1].error < 1e-3);                      // measured 1.7e-4 to 5.6e-4
+    CHECK(pts[0].error > 2.5 * pts[1].error);        // about first order or better (measured 3.0 to 4.6 x)
+  }
 }
