@@ -87,19 +87,22 @@ System chain() {
   return s;
 }
 
-// Two glass spheres approaching head-on at 0.2 m/s each, starting a small gap apart.
-System impact(double restitution) {
+// Two glass spheres approaching at 0.2 m/s each along x (plus dv0, dv1 across it, and a spin w0 of
+// the first), starting a small gap apart.
+System two_spheres(double restitution, double friction, const Vec3& dv0 = {}, const Vec3& dv1 = {}, const Vec3& w0 = {}) {
   Interaction ia;
   ia.restitution = restitution;
-  ia.sliding_friction = 0.5;
+  ia.sliding_friction = friction;
   System s = one_material_system(glass(), ia);
   constexpr double R = 1e-3;
-  s.p.add({-R - 1e-6, 0, 0}, R, 2500, 0, {0.2, 0, 0});
-  s.p.add({R + 1e-6, 0, 0}, R, 2500, 0, {-0.2, 0, 0});
+  s.p.add({-R - 1e-6, 0, 0}, R, 2500, 0, Vec3{0.2, 0, 0} + dv0);
+  s.p.add({R + 1e-6, 0, 0}, R, 2500, 0, Vec3{-0.2, 0, 0} + dv1);
+  s.p.w[0] = w0;
   s.gravity = {};
   s.search.skin = 0.5 * R;
   return s;
 }
+System impact(double restitution) { return two_spheres(restitution, 0.5); }
 
 // How far each particle's state is from the reference: the largest of the position error over the
 // distance travelled, the velocity error and the contact-point speed error from spin (r |dw|) over
@@ -138,11 +141,18 @@ std::vector<Point> explicit_runs(Make make, const std::string& bond_model, doubl
   return pts;
 }
 
-System reference_of(System ref, const std::string& bond_model, double t_end, ReferenceReport& rep) {
+System reference_of(System ref, const std::string& bond_model, double t_end, ReferenceReport& rep, double rtol = 1e-12) {
   auto kr = kernel(ref);
   auto br = bond_model.empty() ? nullptr : make_bond_kernel(bond_model);
-  rep = integrate_reference(ref, *kr, br.get(), t_end);
+  rep = integrate_reference(ref, *kr, br.get(), t_end, rtol);
   return ref;
+}
+
+// The largest distance any particle moved from s0 to s.
+double travel(const System& s0, const System& s) {
+  double t = 0;
+  for (std::size_t i = 0; i < s.p.size(); ++i) t = std::max(t, norm(s.p.x[i] - s0.p.x[i]));
+  return t;
 }
 
 template <class Make>
@@ -160,23 +170,12 @@ std::vector<Point> study(Make make, bool bonded, double limit, double t_end, con
                        [&](const System& s) { return position_error(s, ref, scale); });
 }
 
-// Two glass spheres meeting obliquely (0.4 m/s along the line of centres, 0.07 m/s across it at the
-// contact point from their velocities and the first one's spin), friction 0.3. The tangential speed
-// is below mu E*/(6 G*) vn at the onset, so the contact sticks first, then slides as the approach
-// slows (Maw, Barber and Fawcett's regimes).
-System oblique(double restitution) {
-  Interaction ia;
-  ia.restitution = restitution;
-  ia.sliding_friction = 0.3;
-  System s = one_material_system(glass(), ia);
-  constexpr double R = 1e-3;
-  s.p.add({-R - 1e-6, 0, 0}, R, 2500, 0, {0.2, 0.06, 0});
-  s.p.add({R + 1e-6, 0, 0}, R, 2500, 0, {-0.2, -0.06, 0.01});
-  s.p.w[0] = {0, 0, 30};
-  s.gravity = {};
-  s.search.skin = 0.5 * R;
-  return s;
-}
+// Two glass spheres meeting obliquely (0.4 m/s along the line of centres, 0.15 m/s across it at the
+// contact point from their velocities and the first one's spin), friction 0.3. Undamped, the
+// tangential speed is above mu E*/(6 G*) vn at the onset, so the contact slides first, then sticks
+// as the tangential spring takes the relative motion, and slides again as the approach slows and
+// reverses (Maw, Barber and Fawcett's regimes). Damped, c ~ delta^-1/4 at the onset: it sticks first.
+System oblique(double restitution) { return two_spheres(restitution, 0.3, {0, 0.06, 0}, {0, -0.06, 0.01}, {0, 0, 30}); }
 
 // A cuboctahedral granule of 13 glass spheres (a centre and its 12 touching neighbours) held by 36
 // elastic-plastic bonds, thrown spinning and obliquely at a plane wall: the bonds near the wall yield
@@ -222,6 +221,14 @@ System granule_with(double mu, double yield, double spin) {
   return s;
 }
 System granule() { return granule_with(0.3, 1.0, 1.0); }
+
+// The granule's stable limit as a scene computes it: the Rayleigh time, a tenth of the contact time
+// at the impact speed, the bonds' axial and rotational steps.
+double granule_limit(const System& s) {
+  auto k = kernel(s);
+  return std::min({rayleigh_time_step(s), k->min_contact_time(s, 0.6) / 10, bond_time_steps(s).axial,
+                   bond_time_steps(s).rotational});
+}
 
 }  // namespace
 
@@ -295,9 +302,7 @@ TEST_CASE("Oblique Hertz-Mindlin impact with friction: stick, slide and the CVOD
     CHECK(jt <= 0.3 * jn * (1 + 1e-9));
     CHECK(jt > 0.01 * jn);  // and friction did act (without it the ratio is 0; sticking takes it to about 0.05)
     // The explicit integrator against it.
-    double travel = 0;
-    for (std::size_t i = 0; i < 2; ++i) travel = std::max(travel, norm(ref.p.x[i] - s0.p.x[i]));
-    const StateScale sc{travel, 0.2};
+    const StateScale sc{travel(s0, ref), 0.2};
     const auto pts = explicit_runs([e] { return oblique(e); }, "", limit, t_end, {1.0, 0.8, 0.4, 0.3, 0.2, 0.1, 0.05, 0.025},
                                    [&](const System& s) { return state_error(s, ref, sc); });
     record(e == 1.0 ? "oblique_friction_e1" : "oblique_friction_e0.5", pts);
@@ -313,9 +318,7 @@ TEST_CASE("Oblique Hertz-Mindlin impact with friction: stick, slide and the CVOD
 TEST_CASE("Bonded granule loaded against a wall and unloaded: elastic-plastic bonds and friction against the CVODE reference",
           "[reference][sundials][bond][plastic]") {
   const System s0 = granule();
-  auto k0 = kernel(s0);
-  const double limit = std::min({rayleigh_time_step(s0), k0->min_contact_time(s0, 0.6) / 10, bond_time_steps(s0).axial,
-                                 bond_time_steps(s0).rotational});
+  const double limit = granule_limit(s0);
   const double t_end = 10e-6;  // the impact, the rebound and a few microseconds of flight
   ReferenceReport rep;
   const System ref = reference_of(granule(), "elastic_plastic", t_end, rep);
@@ -353,20 +356,13 @@ TEST_CASE("Bonded granule loaded against a wall and unloaded: elastic-plastic bo
   CHECK(e1 < e0);
   // Its own accuracy: at a 10 x looser tolerance the answer moves by far less than the errors measured
   // below (measured 2e-8; a switch CVODE failed to see moved it by percent: see switch_modes).
+  const StateScale sc{travel(s0, ref), 0.5};
   {
-    System loose = granule();
-    auto kl = kernel(loose);
-    auto bl = make_bond_kernel("elastic_plastic");
-    integrate_reference(loose, *kl, bl.get(), t_end, 1e-11);
-    double t0 = 0;
-    for (std::size_t i = 0; i < ref.p.size(); ++i) t0 = std::max(t0, norm(ref.p.x[i] - s0.p.x[i]));
-    const double self = state_error(loose, ref, StateScale{t0, 0.5});
+    ReferenceReport rl;
+    const double self = state_error(reference_of(granule(), "elastic_plastic", t_end, rl, 1e-11), ref, sc);
     INFO("reference at rtol 1e-11 against 1e-12: " << self);
     CHECK(self < 1e-6);
   }
-  double travel = 0;
-  for (std::size_t i = 0; i < ref.p.size(); ++i) travel = std::max(travel, norm(ref.p.x[i] - s0.p.x[i]));
-  const StateScale sc{travel, 0.5};
   // Error: the state error, or the plastic strains' error relative to the largest, whichever is larger.
   const auto pts = explicit_runs(granule, "elastic_plastic", limit, t_end, {1.0, 0.8, 0.4, 0.3, 0.2, 0.1, 0.05, 0.025},
                                  [&](const System& s) {
@@ -392,21 +388,15 @@ TEST_CASE("Cost of CVODE against the explicit integrator at equal error, bonded 
   const double t_end = 10e-6;
   ReferenceReport rep;
   const System ref = reference_of(granule(), "elastic_plastic", t_end, rep);
-  double travel = 0;
-  for (std::size_t i = 0; i < ref.p.size(); ++i) travel = std::max(travel, norm(ref.p.x[i] - s0.p.x[i]));
-  const StateScale sc{travel, 0.5};
+  const StateScale sc{travel(s0, ref), 0.5};
   for (double rt : {1e-4, 1e-6, 1e-8}) {
-    System loose = granule();
-    auto kl = kernel(loose);
-    auto bl = make_bond_kernel("elastic_plastic");
-    const ReferenceReport r = integrate_reference(loose, *kl, bl.get(), t_end, rt);
+    ReferenceReport r;
+    const System loose = reference_of(granule(), "elastic_plastic", t_end, r, rt);
     WARN("CVODE rtol " << rt << ": " << r.steps << " steps, " << r.rhs_evaluations
                        << " force evaluations (right-hand sides and root functions), " << r.events()
                        << " restarts; state error " << state_error(loose, ref, sc));
   }
-  auto k0 = kernel(s0);
-  const double limit = std::min({rayleigh_time_step(s0), k0->min_contact_time(s0, 0.6) / 10, bond_time_steps(s0).axial,
-                                 bond_time_steps(s0).rotational});
+  const double limit = granule_limit(s0);
   const std::vector<double> fractions{0.3, 0.1, 0.05, 0.01};
   const auto pts = explicit_runs(granule, "elastic_plastic", limit, t_end, fractions,
                                  [&](const System& s) { return state_error(s, ref, sc); });
@@ -423,19 +413,13 @@ TEST_CASE("Bonded granule variants: the reference is self-consistent and the exp
   for (const auto& [mu, yield, spin] : std::vector<std::array<double, 3>>{{0.05, 1, 1}, {0.6, 0.3, 2}, {1.0, 0.7, -1.5}, {0.2, 0.2, 3}}) {
     auto make = [mu = mu, yield = yield, spin = spin] { return granule_with(mu, yield, spin); };
     const System s0 = make();
-    auto k0 = kernel(s0);
-    const double limit = std::min({rayleigh_time_step(s0), k0->min_contact_time(s0, 0.6) / 10, bond_time_steps(s0).axial,
-                                   bond_time_steps(s0).rotational});
+    const double limit = granule_limit(s0);
     const double t_end = 10e-6;
     ReferenceReport rep;
     const System ref = reference_of(make(), "elastic_plastic", t_end, rep);
-    double travel = 0;
-    for (std::size_t i = 0; i < ref.p.size(); ++i) travel = std::max(travel, norm(ref.p.x[i] - s0.p.x[i]));
-    const StateScale sc{travel, 0.5};
-    System loose = make();
-    auto kl = kernel(loose);
-    auto bl = make_bond_kernel("elastic_plastic");
-    const ReferenceReport rl = integrate_reference(loose, *kl, bl.get(), t_end, 1e-11);
+    const StateScale sc{travel(s0, ref), 0.5};
+    ReferenceReport rl;
+    const System loose = reference_of(make(), "elastic_plastic", t_end, rl, 1e-11);
     const auto pts = explicit_runs(make, "elastic_plastic", limit, t_end, {0.025, 0.00625},
                                    [&](const System& s) { return state_error(s, ref, sc); });
     INFO("friction " << mu << ", yield x " << yield << ", spin x " << spin << ": " << rep.events() << " switches ("
