@@ -228,7 +228,6 @@ struct Problem {
       bs[k].strain_rate = dot(dv, kk.n) / b.length0[k];
       const Vec3 T = get(Y, o), Q = get(Y, o + 3), B = get(Y, o + 6);
       Vec3 dT = cross(omega, T) + kk.vt;
-      const double cap = mat.tangential_yield * b.length0[k] / mat.shear();  // |T| at tau_y
       if (plastic && bs[k].tangential == Friction::Slide) {
         const Vec3 h = direction(T, kk.vt);
         dT -= h * std::max(dot(kk.vt, h), 0.0);  // on the cap: no outward growth
