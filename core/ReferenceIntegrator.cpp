@@ -80,7 +80,6 @@ struct Problem {
   ForceKernel* contacts = nullptr;
   BondKernel* bonds = nullptr;
   bool plastic = false;
-  int nm = 0;
   std::vector<HertzMindlin::Params> prm;
   std::vector<ContactSlot> cs;
   std::vector<BondSlot> bs;
@@ -127,6 +126,15 @@ struct Problem {
     }
   }
 
+  // The slot's slip limit and normal force from its last kinematics.
+  void limit(ContactSlot& c, double vn_dot) const {
+    const HertzMindlin::SlipLimit l = HertzMindlin::slip_limit(prm[c.prm], c.k, vn_dot);
+    c.c = l.c;
+    c.c_dot = l.c_dot;
+    c.fn_raw = l.fn_raw;
+    c.fn_scale = l.fn_el + std::abs(l.fn_raw - l.fn_el);
+  }
+
   // d(vn)/dt from the accelerations in D (the rotation terms of vrel have no normal part).
   double vn_dot(const ContactSlot& q, const double* D) const {
     const Vec3 ai = get(D, 3 * n + 3 * q.i);
@@ -152,9 +160,7 @@ struct Problem {
       st = ContactState{};
       c.c = c.c_dot = c.fn_raw = c.fn_scale = 0;
       if (c.bonded || !c.touching) continue;
-      HertzMindlin::slip_limit(prm[c.prm], c.k, 0.0, c.c, c.c_dot, c.fn_raw);
-      const double fn_el = 4.0 / 3.0 * prm[c.prm].estar * std::sqrt(c.k.rstar) * c.k.delta * std::sqrt(c.k.delta);
-      c.fn_scale = fn_el + std::abs(c.fn_raw - fn_el);
+      limit(c, 0.0);  // c for the hand-off (c' again below, with the accelerations)
       const Vec3 xi = get(Y, off_xi + 3 * q);
       switch (c.mode) {
         case Friction::Stick: st.xi = xi; break;
@@ -196,7 +202,7 @@ struct Problem {
       Vec3 rate{};
       if (!c.bonded) c.vn_dot = vn_dot(c, D);
       if (!c.bonded && c.touching) {
-        HertzMindlin::slip_limit(prm[c.prm], c.k, c.vn_dot, c.c, c.c_dot, c.fn_raw);
+        limit(c, c.vn_dot);
         const Vec3 xi = get(Y, off_xi + 3 * q);
         const Vec3 turn = c.k.n * dot(xi, c.ndot);
         if (c.mode == Friction::Stick) {
@@ -326,9 +332,9 @@ struct Problem {
     // delta -> 0+, at 1e-12 R*.
     ContactKinematics k = c.k;
     k.delta = std::max(k.delta, 1e-12 * k.rstar);
-    double cc = 0, cd = 0, fn = 0;
-    HertzMindlin::slip_limit(prm[c.prm], k, c.vn_dot, cc, cd, fn);
-    if (!(fn > 0) || prm[c.prm].mu <= 0) {
+    const HertzMindlin::SlipLimit l = HertzMindlin::slip_limit(prm[c.prm], k, c.vn_dot);
+    const double cc = l.c, cd = l.c_dot;
+    if (!(l.fn_raw > 0) || prm[c.prm].mu <= 0) {
       c.mode = Friction::Loose;
       return;
     }
@@ -468,17 +474,17 @@ ReferenceReport integrate_reference(System& s, ForceKernel& contacts, BondKernel
   P.contacts = &contacts;
   P.bonds = bonds;
   P.plastic = bonds && bonds->name() == "elastic_plastic";
-  P.nm = int(s.materials.size());
-  P.prm.resize(std::size_t(P.nm) * P.nm);
-  for (int a = 0; a < P.nm; ++a)
-    for (int b = 0; b < P.nm; ++b)
-      P.prm[a * P.nm + b] = HertzMindlin::make(s.materials[a], s.materials[b], s.interactions.get(a, b), clip_attractive);
+  const int nm = int(s.materials.size());
+  P.prm.resize(std::size_t(nm) * nm);
+  for (int a = 0; a < nm; ++a)
+    for (int b = 0; b < nm; ++b)
+      P.prm[a * nm + b] = HertzMindlin::make(s.materials[a], s.materials[b], s.interactions.get(a, b), clip_attractive);
   for (std::size_t k = 0; k < s.pairs.size(); ++k) {
     ContactSlot c;
     c.i = s.pairs.first[k];
     c.j = s.pairs.second[k];
     c.index = int(k);
-    c.prm = s.p.material[c.i] * P.nm + s.p.material[c.j];
+    c.prm = s.p.material[c.i] * nm + s.p.material[c.j];
     c.bonded = !s.pairs.bond.empty() && s.pairs.bond[k] >= 0 && !s.bonds.broken[s.pairs.bond[k]];
     P.cs.push_back(c);
   }
@@ -488,7 +494,7 @@ ReferenceReport integrate_reference(System& s, ForceKernel& contacts, BondKernel
       c.i = s.wall_contacts[w].particle[m];
       c.wall = int(w);
       c.index = int(m);
-      c.prm = s.p.material[c.i] * P.nm + s.walls[w].material;
+      c.prm = s.p.material[c.i] * nm + s.walls[w].material;
       P.cs.push_back(c);
     }
   P.bs.resize(bonds ? s.bonds.size() : 0);

@@ -66,23 +66,25 @@ struct HertzMindlin {
 
   // The continuous form of the Coulomb cap, for the CVODE reference (core/ReferenceIntegrator.cpp):
   // the slip limit of the tangential spring c = mu Fn / St [m] and its rate dc/dt, given the rate
-  // of the normal approach speed vn_dot (d delta/dt = vn). fn_raw is Fn before the floor (its sign
-  // change is where friction vanishes). With a = sqrt(R* delta):
+  // of the normal approach speed vn_dot (d delta/dt = vn); also Fn before the floor (its sign
+  // change is where friction vanishes) and its elastic part. With a = sqrt(R* delta):
   //   dFn/dt = Sn vn + damp sqrt(Sn m*) (vn^2 / (4 delta) + vn_dot),  dSt/dt = St vn / (2 delta).
-  static inline void slip_limit(const Params& p, const ContactKinematics& k, double vn_dot, double& c, double& c_dot,
-                                double& fn_raw) {
+  struct SlipLimit {
+    double c = 0, c_dot = 0, fn_raw = 0, fn_el = 0;
+  };
+  static inline SlipLimit slip_limit(const Params& p, const ContactKinematics& k, double vn_dot) {
+    SlipLimit out;
     const double sq = std::sqrt(k.rstar * k.delta);
     const double sn = 2.0 * p.estar * sq, st = 8.0 * p.gstar * sq;
     const double root = std::sqrt(sn * k.mstar);
-    fn_raw = (2.0 / 3.0) * sn * k.delta + p.damp * root * k.vn;
-    const double fn = fn_raw > p.fn_floor ? fn_raw : p.fn_floor;
-    if (!(fn > 0) || !(st > 0) || p.mu <= 0) {
-      c = c_dot = 0;
-      return;
-    }
-    const double dfn = fn_raw > p.fn_floor ? sn * k.vn + p.damp * root * (k.vn * k.vn / (4.0 * k.delta) + vn_dot) : 0.0;
-    c = p.mu * fn / st;
-    c_dot = p.mu * (dfn - fn * k.vn / (2.0 * k.delta)) / st;
+    out.fn_el = (2.0 / 3.0) * sn * k.delta;
+    out.fn_raw = out.fn_el + p.damp * root * k.vn;
+    const double fn = out.fn_raw > p.fn_floor ? out.fn_raw : p.fn_floor;
+    if (!(fn > 0) || !(st > 0) || p.mu <= 0) return out;
+    const double dfn = out.fn_raw > p.fn_floor ? sn * k.vn + p.damp * root * (k.vn * k.vn / (4.0 * k.delta) + vn_dot) : 0.0;
+    out.c = p.mu * fn / st;
+    out.c_dot = p.mu * (dfn - fn * k.vn / (2.0 * k.delta)) / st;
+    return out;
   }
 
   // Elastic energy stored in the normal spring (for energy checks): 8/15 E* sqrt(R*) delta^2.5.

@@ -355,7 +355,7 @@ TEST_CASE("Bonded granule loaded against a wall and unloaded: elastic-plastic bo
   INFO("energy at the end / at the start " << e1 / e0);
   CHECK(e1 < e0);
   // Its own accuracy: at a 10 x looser tolerance the answer moves by far less than the errors measured
-  // below (measured 2e-8; a switch CVODE failed to see moved it by percent: see switch_modes).
+  // below (measured 4e-8; a switch CVODE failed to see moved it by percent: see switch_modes).
   const StateScale sc{travel(s0, ref), 0.5};
   {
     ReferenceReport rl;
@@ -422,11 +422,12 @@ TEST_CASE("Bonded granule variants: the reference is self-consistent and the exp
     const System loose = reference_of(make(), "elastic_plastic", t_end, rl, 1e-11);
     const auto pts = explicit_runs(make, "elastic_plastic", limit, t_end, {0.025, 0.00625},
                                    [&](const System& s) { return state_error(s, ref, sc); });
+    const double self = state_error(loose, ref, sc);
     INFO("friction " << mu << ", yield x " << yield << ", spin x " << spin << ": " << rep.events() << " switches ("
-                     << rl.events() << " at rtol 1e-11); explicit error " << pts[0].error << " at 0.025, " << pts[1].error
+                     << rl.events() << " at rtol 1e-11, which moves it by " << self << "); explicit error " << pts[0].error << " at 0.025, " << pts[1].error
                      << " at 0.00625 of the limit");
     CHECK(rep.bond_yields > 0);
-    CHECK(state_error(loose, ref, sc) < 1e-6);      // measured 2e-8 to 1.4e-7
+    CHECK(self < 1e-6);                              // measured 2e-8 to 2.1e-7
     CHECK(pts[1].error < 1e-3);                      // measured 1.7e-4 to 5.6e-4
     CHECK(pts[0].error > 2.5 * pts[1].error);        // about first order or better (measured 3.0 to 4.6 x)
   }
