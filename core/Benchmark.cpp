@@ -64,7 +64,7 @@ System bench_system(double die_radius) {
 std::unique_ptr<ForceKernel> bench_kernel(const System& s) {
   ContactLawVariant law;
   make_contact_law("hertz_mindlin", "none", law);
-  return make_force_kernel(law, s, false);
+  return make_force_kernel(law, s);
 }
 
 void settle_bed(System& s, long n, std::ostream& out) {

@@ -19,22 +19,23 @@ class ContactForceKernel final : public ForceKernel {
   using Params = typename Elastic::Params;
 
  public:
-  ContactForceKernel(const System& s, bool clip) : nm_(int(s.materials.size())) {
+  ContactForceKernel(const System& s, const ContactOptions& o) : nm_(int(s.materials.size())) {
     params_.resize(nm_ * nm_);
     for (int a = 0; a < nm_; ++a)
       for (int b = 0; b < nm_; ++b)
-        params_[a * nm_ + b] = Elastic::make(s.materials[a], s.materials[b], s.interactions.get(a, b), clip);
+        params_[a * nm_ + b] = Elastic::make(s.materials[a], s.materials[b], s.interactions.get(a, b), o);
   }
 
   std::string name() const override { return Law::name(); }
 
   void compute(System& s) override {
-    // Bonded pairs exchange no contact force while the bond holds: checked only in scenes with bonds
-    // (and not compiled at all with -DGRANUPRESS_BONDS=OFF, the benchmark of what the check costs).
+    // Bonded pairs exchange no contact force while the bond holds only with contact_between_bonded
+    // off: checked only then (and not compiled at all with -DGRANUPRESS_BONDS=OFF, the benchmark of
+    // what the check costs).
 #ifdef GRANUPRESS_NO_BONDS
     pair_pass<false>(s);
 #else
-    if (s.pairs.bond.empty()) pair_pass<false>(s);
+    if (s.pairs.bond.empty() || s.contact_between_bonded) pair_pass<false>(s);
     else pair_pass<true>(s);
 #endif
     // Walls, one after another; a particle appears once per wall list, so no races.
@@ -207,11 +208,10 @@ class ContactForceKernel final : public ForceKernel {
   double contact_energy(const System& s) const override {
     const Particles& p = s.p;
     double e = 0;
-    const bool bonded = !s.pairs.bond.empty();
     for (std::size_t k = 0; k < s.pairs.size(); ++k) {
-      // A pair held by an intact bond exchanges no contact force, so it stores no contact energy
-      // (its overlap is the bond's compression, counted by the bond kernel).
-      if (bonded && s.pairs.bond[k] >= 0 && !s.bonds.broken[s.pairs.bond[k]]) continue;
+      // A pair whose bond replaces its contact stores no contact energy (its overlap is the bond's
+      // compression, counted by the bond kernel).
+      if (contact_replaced_by_bond(s, k)) continue;
       const int i = s.pairs.first[k], j = s.pairs.second[k];
       const double delta = p.r[i] + p.r[j] - norm(p.x[j] - p.x[i]);
       if (delta > 0)
@@ -259,10 +259,10 @@ class ContactForceKernel final : public ForceKernel {
 
 }  // namespace
 
-std::unique_ptr<ForceKernel> make_force_kernel(const ContactLawVariant& law, const System& s, bool clip) {
+std::unique_ptr<ForceKernel> make_force_kernel(const ContactLawVariant& law, const System& s, const ContactOptions& o) {
   return std::visit(
       [&](auto l) -> std::unique_ptr<ForceKernel> {
-        return std::make_unique<ContactForceKernel<decltype(l)>>(s, clip);
+        return std::make_unique<ContactForceKernel<decltype(l)>>(s, o);
       },
       law);
 }

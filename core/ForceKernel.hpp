@@ -24,6 +24,6 @@ class ForceKernel {
   virtual std::string name() const = 0;
 };
 
-std::unique_ptr<ForceKernel> make_force_kernel(const ContactLawVariant& law, const System& s, bool clip_attractive);
+std::unique_ptr<ForceKernel> make_force_kernel(const ContactLawVariant& law, const System& s, const ContactOptions& options = {});
 
 }  // namespace gp

@@ -48,6 +48,16 @@ struct Particles {
     clump.push_back(-1);
   }
 
+  // Holds particle i in place: at rest, and no force or torque moves it (1/m = 1/I = 0). It keeps
+  // its mass for the contacts' m*, and it still receives forces, so they can be reported.
+  void fix(std::size_t i) {
+    v[i] = {};
+    w[i] = {};
+    inv_m[i] = 0;
+    inv_inertia[i] = 0;
+  }
+  bool fixed(std::size_t i) const { return inv_m[i] == 0; }
+
   // Reorders storage: new slot k holds old particle order[k]; particles not in order are dropped.
   void permute(const std::vector<int>& order) {
     auto apply = [&](auto& a) {

@@ -21,13 +21,16 @@ std::string settings_used_json(const SceneSpec& spec, const BuiltScene& b, int t
   j["bonds"] = s.bonds.size();
   j["contact_model"] = spec.contact_model;
   j["rolling_model"] = spec.rolling_model;
-  j["clip_attractive"] = spec.clip_attractive;
+  j["clip_attractive"] = spec.contact_options.clip_attractive;
+  j["tangential_cap"] = spec.contact_options.spring_only_cap ? "spring" : "total";
+  j["contact_between_bonded"] = spec.contact_between_bonded;
   j["bond_model"] = spec.bond_model;
   j["gravity_m_s2"] = vec(spec.gravity);
   json mats = json::array();
   for (std::size_t m = 0; m < s.materials.size(); ++m) {
     const Material& x = s.materials[m];
     json o{{"name", x.name}, {"density_kg_m3", x.density}, {"young_Pa", x.young}, {"poisson", x.poisson}};
+    if (x.rigid) o["rigid"] = true;
     if (!s.material_base.empty()) o["copy_of"] = s.material_base[m];
     mats.push_back(o);
   }

@@ -18,7 +18,9 @@
 //
 // Forces: the kernels see the state through their history arrays, with dt = 0 (no increment). A
 // sliding contact hands them xi scaled to just above c, so that the kernel takes its capped branch:
-// the force is then exactly mu Fn along -xh (the stick branch would add the tangential damping).
+// the spring carries exactly mu Fn along -xh, and the kernel adds the tangential damping and caps
+// the sum at mu Fn (models/HertzMindlin.hpp). The spring's own limit |xi| <= c, which is what the
+// switches follow, does not depend on the damping.
 #include "core/ReferenceIntegrator.hpp"
 
 #include <algorithm>
@@ -462,7 +464,7 @@ void check_coverage(const System& s, const ForceKernel& contacts) {
 }  // namespace
 
 ReferenceReport integrate_reference(System& s, ForceKernel& contacts, BondKernel* bonds, double t_end, double rtol,
-                                    bool clip_attractive) {
+                                    const ContactOptions& options) {
   const std::size_t n = s.p.size();
   const double dt_saved = s.dt;
   s.dt = 0;  // the kernels add no history increment: the history is CVODE's
@@ -478,14 +480,14 @@ ReferenceReport integrate_reference(System& s, ForceKernel& contacts, BondKernel
   P.prm.resize(std::size_t(nm) * nm);
   for (int a = 0; a < nm; ++a)
     for (int b = 0; b < nm; ++b)
-      P.prm[a * nm + b] = HertzMindlin::make(s.materials[a], s.materials[b], s.interactions.get(a, b), clip_attractive);
+      P.prm[a * nm + b] = HertzMindlin::make(s.materials[a], s.materials[b], s.interactions.get(a, b), options);
   for (std::size_t k = 0; k < s.pairs.size(); ++k) {
     ContactSlot c;
     c.i = s.pairs.first[k];
     c.j = s.pairs.second[k];
     c.index = int(k);
     c.prm = s.p.material[c.i] * nm + s.p.material[c.j];
-    c.bonded = !s.pairs.bond.empty() && s.pairs.bond[k] >= 0 && !s.bonds.broken[s.pairs.bond[k]];
+    c.bonded = contact_replaced_by_bond(s, k);
     P.cs.push_back(c);
   }
   for (std::size_t w = 0; w < s.walls.size(); ++w)

@@ -32,10 +32,10 @@ struct ReferenceReport {
 };
 
 // Advances s from s.time to t_end. The neighbour list is built once with the current skin, which
-// must cover every pair that comes into contact before t_end. clip_attractive must be what the
+// must cover every pair that comes into contact before t_end. options must be what the
 // contact kernel was made with. Throws std::runtime_error when CVODE fails, when a bond breaks,
 // or when the system holds what the reference does not cover (see above).
 ReferenceReport integrate_reference(System& s, ForceKernel& contacts, BondKernel* bonds, double t_end,
-                                    double rtol = 1e-12, bool clip_attractive = false);
+                                    double rtol = 1e-12, const ContactOptions& options = {});
 
 }  // namespace gp

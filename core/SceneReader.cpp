@@ -149,6 +149,7 @@ void read_materials(JsonObject& root, SceneSpec& s) {
     mat.density = m.number("density_kg_m3", 0, 1e5, std::nullopt, true, "kg/m^3");
     mat.young = parameter(m, "young_Pa", 0, 1e13, std::nullopt, true, "Pa", s, MoistureParameter::Target::Young, int(s.materials.size()));
     mat.poisson = m.number("poisson", -0.99, 0.4999);
+    mat.rigid = m.boolean("rigid", false);
     s.swollen.resize(s.materials.size() + 1);
     if (auto so = m.object("swelling")) {
       const double coefficient = so->number("coefficient", 0, 10, 1.0);
@@ -656,6 +657,7 @@ void read_bonds(JsonObject& root, SceneSpec& s) {
   auto b = root.object("bonds");
   if (!b) return;
   s.bond_model = b->string("model", {"elastic", "elastic_plastic"});
+  s.contact_between_bonded = b->boolean("contact_between_bonded", true);
   if (b->has("generate")) {
     if (auto go = b->object("generate")) {
       BondSpec bs;
@@ -901,7 +903,10 @@ SceneSpec read_scene_text(const std::string& text, const std::string& name) {
   if (auto cl = root.object("contact_law")) {
     s.contact_model = cl->string("model", {"hertz_mindlin", "linear"}, "hertz_mindlin");
     s.rolling_model = cl->string("rolling", {"none", "constant_torque", "elastic_plastic"}, "none");
-    s.clip_attractive = cl->boolean("clip_attractive_normal_force", false);
+    s.contact_options.clip_attractive = cl->boolean("clip_attractive_normal_force", false);
+    // "total" (the default) caps the whole tangential force at mu Fn; "spring" caps only its spring
+    // part, as MUSEN and LIGGGHTS do (a damped sliding contact then carries more than mu Fn).
+    s.contact_options.spring_only_cap = cl->string("tangential_cap", {"total", "spring"}, "total") == "spring";
     cl->finish();
   }
   read_interactions(root, s);

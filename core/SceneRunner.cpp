@@ -318,7 +318,8 @@ BuiltScene build_scene(const SceneSpec& spec, std::unique_ptr<SceneController> c
 #endif
   ContactLawVariant law;
   make_contact_law(spec.contact_model, spec.rolling_model, law);
-  b.kernel = make_force_kernel(law, s, spec.clip_attractive);
+  s.contact_between_bonded = spec.contact_between_bonded;
+  b.kernel = make_force_kernel(law, s, spec.contact_options);
   b.controller = std::move(controller);
   b.controller->start(s);
   double rmax = 0;
@@ -391,7 +392,12 @@ void describe(const SceneSpec& spec, const BuiltScene& b, std::ostream& out, con
   if (s.bonds.size() > 0)
     out << "bonds        " << s.bonds.size() << " (" << b.bond_kernel->name() << ", " << std::setprecision(3)
         << 2.0 * s.bonds.size() / s.p.size() << " per particle)\n";
-  out << "contact law  " << b.kernel->name() << (spec.clip_attractive ? " (attractive normal force clipped)" : "") << "\n";
+  out << "contact law  " << b.kernel->name() << (spec.contact_options.clip_attractive ? " (attractive normal force clipped)" : "")
+      << (spec.contact_options.spring_only_cap ? "; Coulomb cap on the spring part only (MUSEN/LIGGGHTS variant: |Ft| may exceed mu Fn)"
+                                               : "; Coulomb cap on the whole tangential force") << "\n";
+  if (s.bonds.size() > 0)
+    out << "             bonded pairs: " << (s.contact_between_bonded ? "also touch (contact force where the spheres overlap)"
+                                                                     : "no contact force while the bond holds") << "\n";
   out << std::setprecision(4);
   out << "time step    Rayleigh " << b.ts.rayleigh << " s; contact time " << b.ts.contact_time << " s at expected impact speed "
       << b.ts.impact_speed << " m/s\n";
@@ -516,7 +522,7 @@ RunOutcome run_scene(const SceneSpec& spec, BuiltScene& b, const RunOptions& opt
     int wi = -1, wj = -1;
     for (std::size_t q = 0; q < s.pairs.size(); ++q) {
       const int i = s.pairs.first[q], j = s.pairs.second[q];
-      if (!s.pairs.bond.empty() && s.pairs.bond[q] >= 0 && !s.bonds.broken[s.pairs.bond[q]]) continue;  // bonded: no contact
+      if (contact_replaced_by_bond(s, q)) continue;  // its overlap is the bond's compression, not a contact's
       const double delta = s.p.r[i] + s.p.r[j] - norm(s.p.x[j] - s.p.x[i]);
       const double f = delta / std::min(s.p.r[i], s.p.r[j]);
       if (f > worst) { worst = f; wi = s.p.id[i]; wj = s.p.id[j]; }

@@ -158,7 +158,7 @@ struct SceneSpec {
   double modulus_factor(int m) const { return m < int(swollen.size()) && swollen[m] ? swollen[m]->modulus_factor : 1.0; }
   std::vector<std::string> moisture_record;           // "path = value used" lines
   std::string contact_model = "hertz_mindlin", rolling_model = "none";
-  bool clip_attractive = false;
+  ContactOptions contact_options;  // clip_attractive_normal_force, tangential_cap
   Vec3 gravity{0, 0, -9.81};
   // Plane strain (the 2D papers' discs): particles move in the x-z plane and turn about y only.
   bool plane_strain = false;
@@ -187,6 +187,7 @@ struct SceneSpec {
   // Solid bonds, from a file (paths are relative to the scene file).
   std::vector<BondMaterial> bond_materials;
   std::string bond_model;  // "elastic" or "elastic_plastic"; empty: no bonds
+  bool contact_between_bonded = true;  // /bonds/contact_between_bonded (System::contact_between_bonded)
   std::string bond_file;
   int bond_file_material = 0;
   std::optional<BondSpec> bond_generate;  // bonds between neighbours of a generated granule

@@ -24,6 +24,10 @@ struct System {
   BondList bonds;
   ClumpList clumps;  // rigid multi-sphere grains (empty: every particle is a free sphere)
   std::vector<BondMaterial> bond_materials;
+  // Bonded particles also touch (MUSEN's "contact between connected particles", its default): a
+  // bonded pair whose spheres overlap gets the ordinary contact force as well as the bond's. Off,
+  // an intact bond replaces the contact (the pair passes through each other once the bond yields).
+  bool contact_between_bonded = true;
   bool bonds_changed = true;  // particle order or bond list changed: the bond index must be rebuilt
   long bonds_broken = 0;
 
@@ -61,5 +65,10 @@ struct System {
   double wall_travel = 0;
   int contacts_pp = 0;  // particle-particle contacts at the last force pass
 };
+
+// Whether pair k of the pair list is held by an intact bond that replaces its contact.
+inline bool contact_replaced_by_bond(const System& s, std::size_t k) {
+  return !s.contact_between_bonded && !s.pairs.bond.empty() && s.pairs.bond[k] >= 0 && !s.bonds.broken[s.pairs.bond[k]];
+}
 
 }  // namespace gp

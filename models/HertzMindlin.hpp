@@ -1,8 +1,18 @@
 // HertzMindlin: Hertz normal force with Mindlin no-slip tangential stiffness, viscous damping from
-// restitution and a Coulomb cap (EDEM/MUSEN formulation; shared/design/physics.md, "Hertz-Mindlin").
+// restitution (the EDEM/MUSEN formulation of Tsuji, Tanaka & Ishida 1992) and a Coulomb cap.
 //   a = sqrt(R* delta), Sn = 2 E* a, St = 8 G* a
 //   Fn_el = 4/3 E* sqrt(R*) delta^1.5,  Fn_d = -2 sqrt(5/6) beta sqrt(Sn m*) vn
-//   Ft = -St xi - 2 sqrt(5/6) beta sqrt(St m*) vt, capped at mu |Fn| (xi reset to -Ft/St, no damping while sliding)
+//   Ft = -St xi - ct vt, ct = -2 sqrt(5/6) beta sqrt(St m*), with two limits:
+//   - the spring's own: |St xi| <= mu max(Fn, 0), xi shortened back along itself (as without damping);
+//   - Coulomb's on the whole force: |Ft| <= mu max(Fn, 0), Ft shortened along itself, as in LAMMPS's
+//     granular package and the rigid-body theory of the Chung & Ooi (2011) benchmarks.
+//   So a contact in gross sliding carries exactly mu Fn, and the spring's history is the undamped
+//   one, with a limit as dt -> 0 (the CVODE reference integrates it). Resetting the spring to carry
+//   the capped force less the damping, -(Ft + ct vt)/St, as LAMMPS does, let the spring's stored
+//   force, scaled by the growing St of a loading contact, swing the trial back inside the cap for a
+//   step (measured: the friction impulse of a sliding impact 1.5 % short of mu times the normal
+//   one, at any dt). ContactOptions::spring_only_cap gives MUSEN's and LIGGGHTS's variant: only the
+//   spring limit, the damping added below it and dropped above it (|Ft| may then exceed mu Fn).
 #pragma once
 #include <algorithm>
 #include <cmath>
@@ -23,18 +33,20 @@ struct HertzMindlin {
     double mu = 0;     // sliding friction
     double t_over_n = 0;  // sqrt(St/Sn) = sqrt(4 G*/E*): the tangential damping reuses sqrt(Sn m*)
     double mur = 0;    // rolling friction
-    double fn_floor = -1e300;  // 0 clips Fn >= 0 (raises the effective restitution, see physics.md)
+    double fn_floor = -1e300;  // 0 clips Fn >= 0 (raises the effective restitution)
+    double spring_only = 0;    // 1: cap the spring part only (MUSEN/LIGGGHTS); 0: cap the whole force
   };
 
-  static Params make(const Material& a, const Material& b, const Interaction& ia, bool clip) {
+  static Params make(const Material& a, const Material& b, const Interaction& ia, const ContactOptions& o) {
     Params p;
-    p.estar = 1.0 / ((1 - a.poisson * a.poisson) / a.young + (1 - b.poisson * b.poisson) / b.young);
-    p.gstar = 1.0 / ((2 - a.poisson) / a.shear() + (2 - b.poisson) / b.shear());
+    p.estar = 1.0 / (a.normal_compliance() + b.normal_compliance());
+    p.gstar = 1.0 / (a.shear_compliance() + b.shear_compliance());
     p.damp = -2.0 * std::sqrt(5.0 / 6.0) * beta_from_restitution(ia.restitution);
     p.mu = ia.sliding_friction;
     p.t_over_n = std::sqrt(4.0 * p.gstar / p.estar);
     p.mur = ia.rolling_friction;
-    p.fn_floor = clip ? 0.0 : -1e300;
+    p.fn_floor = o.clip_attractive ? 0.0 : -1e300;
+    p.spring_only = o.spring_only_cap ? 1.0 : 0.0;
     return p;
   }
 
@@ -51,16 +63,19 @@ struct HertzMindlin {
     out.kt = st;
     project_to_tangent_plane(xi, k.n);
     xi += k.vt * dt;
-    Vec3 ft_el = xi * (-st);
+    const Vec3 ft_damp = k.vt * (-(p.damp * root * p.t_over_n));  // ct = damp sqrt(Sn m*) sqrt(St/Sn)
     const double cap = p.mu * (out.fn > 0 ? out.fn : 0.0);  // an attractive (damping) normal force carries no friction
-    const double fte2 = norm2(ft_el);
-    if (fte2 > cap * cap) {
-      const double fte = std::sqrt(fte2);
-      out.ft = ft_el * (cap / fte);
-      xi = st > 0 ? out.ft * (-1.0 / st) : Vec3{};
-    } else {
-      out.ft = ft_el - k.vt * (p.damp * root * p.t_over_n);
+    Vec3 ft_spring = xi * (-st);
+    const double s2 = norm2(ft_spring);
+    const bool spring_capped = s2 > cap * cap;
+    if (spring_capped) {
+      ft_spring *= cap / std::sqrt(s2);
+      xi = st > 0 ? ft_spring * (-1.0 / st) : Vec3{};
     }
+    // The spring-only variant drops the damping on its cap and keeps it, unlimited, below.
+    out.ft = ft_spring + ft_damp * (spring_capped ? 1.0 - p.spring_only : 1.0);
+    const double t2 = norm2(out.ft);
+    if (t2 > cap * cap && p.spring_only == 0) out.ft *= cap / std::sqrt(t2);  // Coulomb on the whole force
     return out;
   }
 

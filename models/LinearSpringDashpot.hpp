@@ -1,6 +1,7 @@
 // LinearSpringDashpot: the PFC linear contact of the older seed papers (biomass, wheat, 2D silo).
 //   Fn = kn delta + cn vn, cn = -2 beta sqrt(kn m*);  dFt = -ks vt dt;  |Ft| <= mu Fn
-// No tangential damping (as in PFC's linear model). shared/design/physics.md, "Linear spring-dashpot".
+// No tangential damping (as in PFC's linear model), so the cap on the spring is the cap on the whole
+// tangential force.
 #pragma once
 #include <algorithm>
 #include <cmath>
@@ -20,14 +21,14 @@ struct LinearSpringDashpot {
     double fn_floor = -1e300;  // 0 clips Fn >= 0
   };
 
-  static Params make(const Material&, const Material&, const Interaction& ia, bool clip) {
+  static Params make(const Material&, const Material&, const Interaction& ia, const ContactOptions& o) {
     Params p;
     p.kn = ia.kn;
     p.ks = ia.ks;
     p.damp = -2.0 * beta_from_restitution(ia.restitution);
     p.mu = ia.sliding_friction;
     p.mur = ia.rolling_friction;
-    p.fn_floor = clip ? 0.0 : -1e300;
+    p.fn_floor = o.clip_attractive ? 0.0 : -1e300;
     return p;
   }
 

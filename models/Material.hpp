@@ -10,7 +10,17 @@ struct Material {
   double density = 0;   // [kg/m^3]
   double young = 0;     // Young's modulus [Pa]
   double poisson = 0;   // Poisson ratio [-]
+  bool rigid = false;   // no compliance: a contact's E* and G* come from the other body alone
   double shear() const { return young / (2.0 * (1.0 + poisson)); }
+  // The body's shares of the Hertz and Mindlin compliances, (1 - nu^2)/E and (2 - nu)/G.
+  double normal_compliance() const { return rigid ? 0.0 : (1 - poisson * poisson) / young; }
+  double shear_compliance() const { return rigid ? 0.0 : (2 - poisson) / shear(); }
+};
+
+// How a run's contacts apply the laws (chosen once per scene).
+struct ContactOptions {
+  bool clip_attractive = false;  // Fn >= 0: no attractive damping force at separation
+  bool spring_only_cap = false;  // MUSEN/LIGGGHTS: the Coulomb cap on the spring part only (never the default)
 };
 
 // Properties of one pair of materials (symmetric).

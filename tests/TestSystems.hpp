@@ -25,7 +25,7 @@ inline std::unique_ptr<ForceKernel> kernel(const System& s, const std::string& e
                                            const std::string& rolling = "none") {
   ContactLawVariant law;
   make_contact_law(elastic, rolling, law);
-  return make_force_kernel(law, s, false);
+  return make_force_kernel(law, s);
 }
 
 inline void start(System& s, ForceKernel& k, double skin) {

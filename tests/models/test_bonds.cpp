@@ -219,7 +219,7 @@ TEST_CASE("Cantilever chain of bonded spheres: tip deflection within 3 % of P L^
   CHECK(-s.p.x[n - 1].y == Approx(expect).epsilon(0.03));
 }
 
-TEST_CASE("A free bonded cluster conserves momentum, angular momentum and energy", "[bond][conservation]") {
+TEST_CASE("A free bonded cluster conserves momentum, angular momentum and energy, its bonded pairs also touching", "[bond][conservation]") {
   BondMaterial m = bond_material();
   m.yield_strength = BondMaterial::kNever;  // elastic
   Interaction ia;
@@ -250,7 +250,10 @@ TEST_CASE("A free bonded cluster conserves momentum, angular momentum and energy
     }
     return std::pair{P, Lm};
   };
-  auto energy = [&] { return kinetic_energy(s) + bk->bond_energy(s); };
+  // The spheres touch at the lattice spacing, so compressed bonds also overlap them: the contacts
+  // between bonded particles (frictionless, undamped here) store energy too.
+  REQUIRE(s.contact_between_bonded);
+  auto energy = [&] { return kinetic_energy(s) + bk->bond_energy(s) + ck->contact_energy(s); };
   const auto [P0, L0m] = momentum();
   const double e0 = energy();
   for (int q = 0; q < 40000; ++q) step(s, *ck, bk.get());
@@ -311,8 +314,10 @@ TEST_CASE("Bond time step of a densely bonded cluster: stable just below it, the
   CHECK(!(grows(4.0, false) < 10)); // and the new bound is not over-cautious by 4x
 }
 
-TEST_CASE("Bonded pairs exchange no contact force, a broken bond becomes a contact at once", "[bond][contact]") {
+TEST_CASE("With contacts between bonded particles off, a bonded pair exchanges no contact force, a broken bond becomes a contact at once",
+          "[bond][contact]") {
   // Two spheres overlapping by 10 % of a radius, held by a bond at that length (no bond force).
+  // (With contact_between_bonded on, the default, see tests/models/test_bonded_contacts.cpp.)
   BondMaterial m = bond_material();
   m.fracture_strain_tension = 1e-3;
   Interaction ia;
@@ -324,6 +329,7 @@ TEST_CASE("Bonded pairs exchange no contact force, a broken bond becomes a conta
   s.p.add({l0, 0, 0}, R, 2500, 0);
   s.bond_materials = {m};
   s.bonds.add(0, 1, d, l0);
+  s.contact_between_bonded = false;
   auto ck = kernel(s);
   auto bk = make_bond_kernel("elastic_plastic");
   s.dt = 1e-9;

@@ -14,7 +14,7 @@ TEST_CASE("Mindlin no-slip stiffness while sticking, Coulomb cap while sliding",
   Interaction ia;
   ia.restitution = 1.0;  // no damping: the static spring alone
   ia.sliding_friction = 0.5;
-  const HertzMindlin::Params p = HertzMindlin::make(g, g, ia, false);
+  const HertzMindlin::Params p = HertzMindlin::make(g, g, ia, ContactOptions{});
   const double R = 1e-3, rstar = R / 2, delta = 1e-6;
   ContactKinematics k{{1, 0, 0}, delta, rstar, 1e-6, 0.0, {0, 1e-3, 0}};
   ContactState s;

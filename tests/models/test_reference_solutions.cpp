@@ -81,6 +81,7 @@ System chain() {
   m.poisson = 0.3;
   s.bond_materials = {m};
   for (int k = 0; k < 4; ++k) s.bonds.add(k, k + 1, R, L0);
+  s.contact_between_bonded = false;  // the bonds alone: a smooth force (touching spheres would add contacts)
   s.gravity = {};
   s.p.v[0] = {0.01, 0, 0};
   s.search.skin = 0.2 * R;
@@ -211,6 +212,10 @@ System granule_with(double mu, double yield, double spin) {
   for (int i = 0; i < 13; ++i)
     for (int j = i + 1; j < 13; ++j)
       if (norm(at[i] - at[j]) < 2 * R * 1.001) s.bonds.add(i, j, R, 2 * R);
+  // The bonds alone between the granule's spheres: they touch at rest (delta = 0), where contacts
+  // between bonded particles would switch on and off at every vibration (that case has its own
+  // test, with the spheres overlapping throughout).
+  s.contact_between_bonded = false;
   Wall w;
   w.type = Wall::Type::Plane;
   w.point = {0, 0, 0};
