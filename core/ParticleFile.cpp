@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <iomanip>
 #include <sstream>
@@ -12,11 +14,27 @@ namespace gp {
 
 namespace {
 
-// A CSV table with named columns.
+// Bounds of the values a file may give, so that a typo (1e308) is refused here rather than
+// overflowing the neighbour grid or a bond's area later. A scene's particles lie within 1 km of the
+// origin; radii are at most 1 m, as the scene file's size distributions allow.
+constexpr double kMaxCoordinate = 1e3, kMaxRadius = 1.0;
+// Ids are integers that a double holds exactly.
+constexpr double kMaxId = 9007199254740992.0;  // 2^53
+// A bond's stored L0 may differ from the centre distance by round-off of the file (MUSEN writes
+// 6 digits: 5e-6); more than 1 % is a bond strained at the first step, so it is refused.
+constexpr double kLengthTolerance = 0.01;
+
+std::string show(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.9g", v);
+  return buf;
+}
+
+// A CSV table with named columns; cells are kept as text, read as numbers by the column that needs one.
 struct CsvTable {
   std::string path;
   std::vector<std::string> header;
-  std::vector<std::vector<double>> rows;
+  std::vector<std::vector<std::string>> rows;
   std::vector<long> line;
   int column(std::initializer_list<const char*> names, bool required) const {
     for (const char* nm : names)
@@ -29,11 +47,38 @@ struct CsvTable {
     }
     return -1;
   }
+  std::string where(std::size_t k, int c) const { return path + ":" + std::to_string(line[k]) + ": " + header[c]; }
+  // The number in row k, column c; an empty cell, text or a number followed by text is refused,
+  // naming the row, the column and `allowed`.
+  double number(std::size_t k, int c, const std::string& allowed) const {
+    const std::string& s = rows[k][c];
+    std::size_t a = s.find_first_not_of(" \t"), b = s.find_last_not_of(" \t");
+    const std::string cell = a == std::string::npos ? "" : s.substr(a, b - a + 1);
+    if (cell.empty()) throw std::runtime_error(where(k, c) + ": found an empty cell, allowed: " + allowed);
+    char* end = nullptr;
+    const double v = std::strtod(cell.c_str(), &end);
+    if (end != cell.c_str() + cell.size() || std::isnan(v) || std::isinf(v)) {
+      std::string shown = cell.substr(0, 40);
+      for (char& ch : shown)
+        if (ch < 32 || ch > 126) ch = '?';
+      throw std::runtime_error(where(k, c) + ": found \"" + shown + "\", allowed: " + allowed);
+    }
+    return v;
+  }
+  double number(std::size_t k, int c, double lo, double hi, bool lo_open, const std::string& allowed) const {
+    const double v = number(k, c, allowed);
+    if (v < lo || (lo_open && v == lo) || v > hi) throw std::runtime_error(where(k, c) + ": found " + show(v) + ", allowed: " + allowed);
+    return v;
+  }
+  long integer(std::size_t k, int c) const {
+    const std::string allowed = "an integer id";
+    const double v = number(k, c, allowed);
+    if (v != std::floor(v) || std::abs(v) > kMaxId) throw std::runtime_error(where(k, c) + ": found " + show(v) + ", allowed: " + allowed);
+    return long(v);
+  }
 };
 
-CsvTable read_csv(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error(path + ": cannot open the file");
+CsvTable read_csv(std::istream& in, const std::string& path) {
   CsvTable t;
   t.path = path;
   std::string s;
@@ -46,62 +91,118 @@ CsvTable read_csv(const std::string& path) {
     std::stringstream ss(s);
     std::string cell;
     while (std::getline(ss, cell, ',')) cells.push_back(cell);
+    if (!s.empty() && s.back() == ',') cells.push_back("");  // a last, empty cell
     if (t.header.empty()) {
       t.header = cells;
       continue;
     }
-    std::vector<double> row(t.header.size(), std::nan(""));
-    for (std::size_t c = 0; c < cells.size() && c < row.size(); ++c) {
-      char* end = nullptr;
-      const double v = std::strtod(cells[c].c_str(), &end);
-      if (end != cells[c].c_str()) row[c] = v;  // text cells (a material name) stay NaN
-    }
-    t.rows.push_back(std::move(row));
+    if (cells.size() != t.header.size())
+      throw std::runtime_error(path + ":" + std::to_string(lineno) + ": found " + std::to_string(cells.size()) +
+                               " cells, allowed: one per column of the header (" + std::to_string(t.header.size()) + ")");
+    t.rows.push_back(std::move(cells));
     t.line.push_back(lineno);
   }
   if (t.rows.empty()) throw std::runtime_error(path + ": no data rows");
   return t;
 }
 
-}  // namespace
-
-void read_particle_csv(const std::string& path, double density, int material, Particles& p, std::vector<long>* ids) {
-  const CsvTable t = read_csv(path);
-  const int cx = t.column({"x_m", "x"}, true), cy = t.column({"y_m", "y"}, true), cz = t.column({"z_m", "z"}, true),
-            cr = t.column({"radius_m", "radius"}, true), cid = t.column({"id"}, false);
-  for (std::size_t k = 0; k < t.rows.size(); ++k) {
-    const auto& r = t.rows[k];
-    if (!std::isfinite(r[cx]) || !std::isfinite(r[cy]) || !std::isfinite(r[cz]) || !(r[cr] > 0) || !std::isfinite(r[cr]))
-      throw std::runtime_error(path + ":" + std::to_string(t.line[k]) +
-                               ": expected finite x, y, z [m] and radius [m] > 0");
-    p.add({r[cx], r[cy], r[cz]}, r[cr], density, material);
-    if (ids) ids->push_back(cid >= 0 ? long(r[cid]) : long(k));
-  }
+std::ifstream open(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(path + ": cannot open the file");
+  return in;
 }
 
-void read_bond_csv(const std::string& path, const std::vector<long>& ids, const Particles& p, int material,
-                   BondList& bonds) {
-  const CsvTable t = read_csv(path);
+}  // namespace
+
+void read_particle_csv(std::istream& in, const std::string& path, double density, int material, Particles& p,
+                       std::vector<long>* ids) {
+  const CsvTable t = read_csv(in, path);
+  const int cx = t.column({"x_m", "x"}, true), cy = t.column({"y_m", "y"}, true), cz = t.column({"z_m", "z"}, true),
+            cr = t.column({"radius_m", "radius"}, true), cid = t.column({"id"}, false);
+  const std::string coordinate = "a number from -" + show(kMaxCoordinate) + " to " + show(kMaxCoordinate) + " [m]";
+  std::vector<std::pair<long, std::size_t>> seen;  // (id, row), to find an id listed twice
+  for (std::size_t k = 0; k < t.rows.size(); ++k) {
+    const Vec3 x{t.number(k, cx, -kMaxCoordinate, kMaxCoordinate, false, coordinate),
+                 t.number(k, cy, -kMaxCoordinate, kMaxCoordinate, false, coordinate),
+                 t.number(k, cz, -kMaxCoordinate, kMaxCoordinate, false, coordinate)};
+    const double r = t.number(k, cr, 0, kMaxRadius, true, "a number > 0 and <= " + show(kMaxRadius) + " [m]");
+    const long id = cid >= 0 ? t.integer(k, cid) : long(k);
+    seen.push_back({id, k});
+    p.add(x, r, density, material);
+    if (ids) ids->push_back(id);
+  }
+  // Bonds name particles by id: one id on two rows would make them ambiguous.
+  std::sort(seen.begin(), seen.end());
+  for (std::size_t q = 1; q < seen.size(); ++q)
+    if (seen[q].first == seen[q - 1].first)
+      throw std::runtime_error(path + ":" + std::to_string(t.line[seen[q].second]) + ": id " + std::to_string(seen[q].first) +
+                               " is listed twice (lines " + std::to_string(t.line[seen[q - 1].second]) + " and " +
+                               std::to_string(t.line[seen[q].second]) + "), allowed: each id once");
+}
+
+void read_particle_csv(const std::string& path, double density, int material, Particles& p, std::vector<long>* ids) {
+  std::ifstream in = open(path);
+  read_particle_csv(in, path, density, material, p, ids);
+}
+
+void read_bond_csv(std::istream& in, const std::string& path, const std::vector<long>& ids, const Particles& p, int material,
+                   BondList& bonds, std::vector<std::string>* warnings) {
+  const CsvTable t = read_csv(in, path);
   const int ca = t.column({"left", "i"}, true), cb = t.column({"right", "j"}, true),
             cd = t.column({"diameter_m", "diameter"}, true), cl = t.column({"initial_length_m", "initial_length"}, false);
   std::vector<std::pair<long, int>> index(ids.size());
   for (std::size_t q = 0; q < ids.size(); ++q) index[q] = {ids[q], int(q)};
   std::sort(index.begin(), index.end());
-  auto find = [&](double id, long line) {
-    auto it = std::lower_bound(index.begin(), index.end(), std::pair<long, int>{long(id), -1});
-    if (!std::isfinite(id) || it == index.end() || it->first != long(id))
-      throw std::runtime_error(path + ":" + std::to_string(line) + ": bond names particle " + std::to_string(long(id)) +
-                               ", which is not in the particle file");
+  auto find = [&](std::size_t k, int c) {
+    const long id = t.integer(k, c);
+    auto it = std::lower_bound(index.begin(), index.end(), std::pair<long, int>{id, -1});
+    if (it == index.end() || it->first != id)
+      throw std::runtime_error(t.where(k, c) + ": bond names particle " + std::to_string(id) +
+                               ", which is not in the particle file, allowed: an id of the particle file");
     return it->second;
   };
+  long wide = 0;
+  std::string first_wide;
+  std::vector<std::pair<std::pair<int, int>, std::size_t>> pairs;  // ((a, b), row), to find a pair bonded twice
   for (std::size_t k = 0; k < t.rows.size(); ++k) {
-    const auto& r = t.rows[k];
-    const int a = find(r[ca], t.line[k]), b = find(r[cb], t.line[k]);
-    if (a == b) throw std::runtime_error(path + ":" + std::to_string(t.line[k]) + ": a bond joins a particle to itself");
-    if (!(r[cd] > 0)) throw std::runtime_error(path + ":" + std::to_string(t.line[k]) + ": bond diameter must be > 0");
-    const double l0 = (cl >= 0 && r[cl] > 0) ? r[cl] : norm(p.x[b] - p.x[a]);
-    bonds.add(a, b, r[cd], l0, material);
+    const int a = find(k, ca), b = find(k, cb);
+    const std::string at = path + ":" + std::to_string(t.line[k]);
+    if (a == b) throw std::runtime_error(at + ": a bond joins a particle to itself, allowed: two different particles");
+    const double da = 2 * p.r[a], db = 2 * p.r[b];
+    // Wider than both particles side by side is no beam between them (and 1e308 overflows its area).
+    const double d = t.number(k, cd, 0, da + db, true, "a number > 0 and <= " + show(da + db) + " [m] (the two particles' diameters)");
+    if (d > std::min(da, db) && wide++ == 0)
+      first_wide = at + " (diameter " + show(d) + " m, particle diameter " + show(std::min(da, db)) + " m)";
+    const double dist = norm(p.x[b] - p.x[a]);
+    double l0 = dist;
+    if (cl >= 0) {
+      const double lo = (1 - kLengthTolerance) * dist, hi = (1 + kLengthTolerance) * dist;
+      const std::string allowed = "a number > 0 within 1 % of the centre distance " + show(dist) + " m (" + show(lo) + " to " +
+                                  show(hi) + "); a bond of another length is strained at the first step";
+      l0 = t.number(k, cl, 0, hi, true, allowed);
+      if (l0 < lo) throw std::runtime_error(t.where(k, cl) + ": found " + show(l0) + ", allowed: " + allowed);
+    }
+    bonds.add(a, b, d, l0, material);
+    pairs.push_back({{std::min(a, b), std::max(a, b)}, k});
   }
+  // Two bonds between one pair would double its stiffness unseen.
+  std::sort(pairs.begin(), pairs.end());
+  for (std::size_t q = 1; q < pairs.size(); ++q)
+    if (pairs[q].first == pairs[q - 1].first)
+      throw std::runtime_error(path + ":" + std::to_string(t.line[pairs[q].second]) + ": a second bond between particles " +
+                               std::to_string(ids[pairs[q].first.first]) + " and " + std::to_string(ids[pairs[q].first.second]) +
+                               " (lines " + std::to_string(t.line[pairs[q - 1].second]) + " and " +
+                               std::to_string(t.line[pairs[q].second]) + "), allowed: one bond per pair");
+  if (wide && warnings)
+    warnings->push_back("warning: " + std::to_string(wide) + " bond(s) of " + path +
+                        " are wider than the smaller of their two particles, first at " + first_wide +
+                        ": such a beam is stiffer than the geometry suggests");
+}
+
+void read_bond_csv(const std::string& path, const std::vector<long>& ids, const Particles& p, int material, BondList& bonds,
+                   std::vector<std::string>* warnings) {
+  std::ifstream in = open(path);
+  read_bond_csv(in, path, ids, p, material, bonds, warnings);
 }
 
 void write_particle_csv(const std::string& path, const Particles& p) {

@@ -212,6 +212,7 @@ BuiltScene build_scene(const SceneSpec& spec, std::unique_ptr<SceneController> c
   s.sort_particles = true;
   Diagnostics d;
   d.file = spec.file;
+  std::vector<long> ids;  // the particle file's ids, which the bond file names
   try {
     for (std::size_t k = 0; k < spec.insertions.size(); ++k) {
       const InsertionSpec& ins = spec.insertions[k];
@@ -230,7 +231,6 @@ BuiltScene build_scene(const SceneSpec& spec, std::unique_ptr<SceneController> c
         add_clump(s, spec.clump_shapes[shape], x, q, ins.density, ins.material);
       }
     }
-    std::vector<long> ids;
     if (spec.granule) {
       // One granule, as generated (or as saved), centred where the scene says.
       append_granule(make_granule_type(*spec.granule, spec, b.info), spec.granule->center, kNoRotation, densities(spec),
@@ -254,17 +254,18 @@ BuiltScene build_scene(const SceneSpec& spec, std::unique_ptr<SceneController> c
                              " in place: they may overlap");
       }
     }
-    if (!spec.bond_file.empty()) {
-      try {
-        read_bond_csv(spec.bond_file, ids, s.p, spec.bond_file_material, s.bonds);
-      } catch (const std::runtime_error& e) {
-        d.error("/bonds", e.what());
-        d.throw_if_any();
-      }
-    }
   } catch (const std::exception& e) {
     d.error("/particles", e.what());
     d.throw_if_any();
+  }
+  // Outside the particles' try: its message names /bonds and the bond file once.
+  if (!spec.bond_file.empty()) {
+    try {
+      read_bond_csv(spec.bond_file, ids, s.p, spec.bond_file_material, s.bonds, &b.warnings);
+    } catch (const std::runtime_error& e) {
+      d.error("/bonds", e.what());
+      d.throw_if_any();
+    }
   }
   if (spec.plane_strain && s.clumps.size()) {
     d.error("/plane_strain", "plane strain is for spheres (the 2D papers' discs); clumps turn in 3D");
