@@ -1,5 +1,8 @@
-# The libFuzzer target (tests/fuzz/run_fuzz.sh builds it with clang and -DGRANUPRESS_FUZZ=ON).
-add_executable(fuzz_scene fuzz_scene.cpp)
-target_link_libraries(fuzz_scene PRIVATE granupress_lib)
-target_compile_options(fuzz_scene PRIVATE -fsanitize=fuzzer)
-target_link_options(fuzz_scene PRIVATE -fsanitize=fuzzer)
+# The libFuzzer targets (tests/fuzz/run_fuzz.sh builds them with clang and -DGRANUPRESS_FUZZ=ON):
+# the scene parser, and the particle and bond file readers.
+foreach(target fuzz_scene fuzz_csv)
+  add_executable(${target} ${target}.cpp)
+  target_link_libraries(${target} PRIVATE granupress_lib)
+  target_compile_options(${target} PRIVATE -fsanitize=fuzzer)
+  target_link_options(${target} PRIVATE -fsanitize=fuzzer)
+endforeach()

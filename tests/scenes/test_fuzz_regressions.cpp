@@ -1,5 +1,5 @@
 // Bad input is a clear error, never a crash, a hang or another exception (issue 8): every input
-// the fuzzer (tests/fuzz/run_fuzz.sh) ever flagged, kept in tests/fuzz/regressions/, and a
+// the fuzzers (tests/fuzz/run_fuzz.sh) ever flagged or known before, kept in tests/fuzz/regressions/, and a
 // structured fuzz of the shipped scenes: every value of every shipped scene replaced in turn by
 // values of the wrong sign, size or type must give a scene or a SceneError. Run under
 // AddressSanitizer and UndefinedBehaviorSanitizer by .ci/run.
@@ -11,6 +11,7 @@
 
 #include "core/JsonReader.hpp"
 #include "core/SceneSpec.hpp"
+#include "tests/fuzz/CsvFuzzInput.hpp"
 
 using namespace gp;
 namespace fs = std::filesystem;
@@ -51,17 +52,32 @@ void leaves(const json& j, const json::json_pointer& at, std::vector<json::json_
 
 }  // namespace
 
-TEST_CASE("Fuzzer findings stay fixed: each kept input gives a scene or a SceneError", "[fuzz]") {
+TEST_CASE("Fuzzer findings stay fixed: each kept input is refused with a message naming the input", "[fuzz]") {
   const fs::path dir = "tests/fuzz/regressions";
   REQUIRE(fs::exists(dir));
-  int n = 0;
-  for (const auto& e : fs::directory_iterator(dir))
-    if (e.is_regular_file() && e.path().filename() != "README.md") {
-      parse(slurp(e.path()), e.path().string());
-      ++n;
+  int scenes = 0, csvs = 0;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    if (!e.is_regular_file() || e.path().filename() == "README.md") continue;
+    const std::string name = e.path().filename().string(), text = slurp(e.path());
+    INFO(e.path().string());
+    if (name.rfind("csv-", 0) == 0) {
+      ++csvs;
+      try {
+        read_csv_fuzz_input(text);
+        FAIL_CHECK("accepted");
+      } catch (const std::runtime_error& err) {
+        INFO(err.what());
+        CHECK(std::string(err.what()).find("fuzz_") == 0);  // fuzz_particles.csv: or fuzz_bonds.csv:
+      }
+    } else {
+      ++scenes;
+      CHECK(parse(text, e.path().string()) == 1);
     }
-  INFO(n << " kept inputs");
-  SUCCEED();
+  }
+  // A folder with nothing to replay would test nothing: the known hostile inputs are kept there.
+  INFO(scenes << " scene inputs, " << csvs << " CSV inputs");
+  CHECK(scenes >= 3);
+  CHECK(csvs >= 5);
 }
 
 TEST_CASE("Hostile scene text gives a SceneError naming the file, never a crash", "[fuzz]") {
