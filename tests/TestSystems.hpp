@@ -1,5 +1,6 @@
 // Small systems built in code for the physics tests.
 #pragma once
+#include <stdexcept>
 #include <memory>
 
 #include "core/ForceKernel.hpp"
@@ -24,7 +25,9 @@ inline System one_material_system(const Material& m, const Interaction& ia, bool
 inline std::unique_ptr<ForceKernel> kernel(const System& s, const std::string& elastic = "hertz_mindlin",
                                            const std::string& rolling = "none") {
   ContactLawVariant law;
-  make_contact_law(elastic, rolling, law);
+  // A misspelt law must not run the default one and pass for the law named.
+  if (!make_contact_law(elastic, rolling, law))
+    throw std::invalid_argument("test kernel(): unknown contact law \"" + elastic + "\" or rolling model \"" + rolling + "\"");
   return make_force_kernel(law, s, false);
 }
 

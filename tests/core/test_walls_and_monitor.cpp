@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <hdf5.h>
+#include <iomanip>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -115,6 +116,63 @@ TEST_CASE("Rolling resistance decelerates a rolling sphere at 5/7 mu_r g", "[con
     INFO(model << ": deceleration " << a);
     CHECK(a == Approx(-5.0 / 7.0 * 0.05 * 9.81).epsilon(0.03));
   }
+}
+
+TEST_CASE("Elastic rolling spring below its cap: a rocking sphere swings at the springs' period", "[contact][rolling]") {
+  // A sphere resting on a plane, rocked so gently that the rolling moment stays below its cap and
+  // the tangential force below friction. Its centre x and its turn R theta then obey
+  //   m x'' = -kt (x - R theta),   I theta'' = -kr theta + R kt (x - R theta)
+  // with Mindlin's kt = 8 G* a and the rolling spring kr = kt R*^2 (R* = R on a wall). Started on
+  // the slow mode's shape, it swings at the slow mode's frequency, computed here from E and nu.
+  Interaction ia;
+  ia.restitution = 0.3;
+  ia.sliding_friction = 0.8;
+  ia.rolling_friction = 0.05;
+  const Material soft{"soft", 2500, 1e7, 0.3};
+  System s = one_material_system(soft, ia);
+  s.gravity = {0, 0, -9.81};
+  const double R = 1e-3;
+  Wall floor;
+  floor.type = Wall::Type::Plane;
+  floor.normal = {0, 0, 1};
+  s.walls.push_back(floor);
+  s.p.add({0, 0, R * 0.999}, R, 2500, 0);
+  auto k = kernel(s, "hertz_mindlin", "elastic_plastic");
+  s.dt = 0.05 * rayleigh_time_step(s);
+  start(s, *k, 0.1 * R);
+  for (int n = 0; n < 20000; ++n) step(s, *k);  // come to rest on the floor
+  ia.restitution = 1.0;                         // then no damping: the period is the undamped one
+  s.interactions.set(0, 0, ia);
+  k = kernel(s, "hertz_mindlin", "elastic_plastic");
+  // The springs from the materials: Hertz contact under the weight, then Mindlin.
+  const double m = s.p.m[0], I = 0.4 * m * R * R, W = m * 9.81;
+  const double estar = soft.young / (2 * (1 - soft.poisson * soft.poisson));
+  const double gstar = soft.young / (2 * (1 + soft.poisson)) / (2 * (2 - soft.poisson));
+  const double a = std::cbrt(3 * W * R / (4 * estar));  // contact radius
+  const double kt = 8 * gstar * a, kr = kt * R * R;
+  // det(K - w^2 M) = 0 for M = diag(m, I/R^2), K = [[kt, -kt], [-kt, kt + kr/R^2]] in (x, R theta).
+  const double c2 = m * I / (R * R), c1 = -(m * (kt + kr / (R * R)) + kt * I / (R * R)), c0 = kt * kr / (R * R);
+  const double w2 = (-c1 - std::sqrt(c1 * c1 - 4 * c2 * c0)) / (2 * c2);
+  const double shape = (kt - w2 * m) / kt;  // R theta / x on the slow mode
+  const double period = 2 * M_PI / std::sqrt(w2);
+  // An amplitude of 0.3 of the cap: kr theta_max = 0.3 mu_r R W.
+  const double theta_max = 0.3 * ia.rolling_friction * R * W / kr, V = theta_max * R / shape * std::sqrt(w2);
+  s.p.v[0] = {V, 0, s.p.v[0].z};
+  s.p.w[0] = {0, shape * V / R, 0};
+  // Times at which vx changes sign from + to -, interpolated within the step.
+  std::vector<double> down;
+  double prev = s.p.v[0].x;
+  while (down.size() < 6 && s.time < 20 * period + 1) {
+    step(s, *k);
+    const double vx = s.p.v[0].x;
+    if (prev > 0 && vx <= 0) down.push_back(s.time - s.dt * vx / (vx - prev));
+    prev = vx;
+  }
+  REQUIRE(down.size() == 6);
+  const double measured = (down.back() - down.front()) / 5;
+  INFO(std::setprecision(9) << "period " << measured << " s, expected " << period << " s (pure rolling would give "
+                 << 2 * M_PI * std::sqrt((I + m * R * R) / kr) << " s)");
+  CHECK(measured == Approx(period).epsilon(5e-5));  // measured: 7e-6
 }
 
 TEST_CASE("Random insertion: no overlaps, inside the region, same seed same spheres", "[generators]") {

@@ -142,11 +142,25 @@ TEST_CASE("Rigid rotation and translation of a loaded bond produce no change of 
   const BondMaterial m = bond_material();
   System s = bonded_pair(m);
   auto k = make_bond_kernel("elastic");
-  // Load the bond: stretch, shear, bend and twist it a little.
-  for (int q = 1; q <= 100; ++q) drive(s, *k, {L0 * (1 + 1e-5 * q / 100), 1e-6 * L0 * q / 100, 0}, {1e-5 * L0 / (100 * s.dt), 1e-6 * L0 / (100 * s.dt), 0}, {1e-3 / (100 * s.dt) * 0, 0, 0});
+  // Load the bond in all four modes: stretch it, shear it, twist it about its axis (x) and bend it
+  // (a turn about z), each a little.
+  const double turn = 1e-3 / (100 * s.dt);  // rad/s: 1e-3 rad in 100 steps
+  for (int q = 1; q <= 100; ++q)
+    drive(s, *k, {L0 * (1 + 1e-5 * q / 100), 1e-6 * L0 * q / 100, 0}, {1e-5 * L0 / (100 * s.dt), 1e-6 * L0 / (100 * s.dt), 0},
+          {turn, 0, turn});
   s.p.w[0] = {0, 0, 0};
   const Vec3 x0 = s.p.x[0], x1 = s.p.x[1];
   const double f0 = norm(s.p.f[0]), t0 = norm(s.p.t[0]), tan0 = norm(s.bonds.tangential[0]);
+  const double tor0 = norm(s.bonds.torsion[0]), bend0 = norm(s.bonds.bending[0]);
+  const double cos_f0 = dot(s.p.f[0], x1 - x0) / (norm(s.p.f[0]) * norm(x1 - x0));
+  const Vec3 F0 = s.p.f[0], T0 = s.p.t[0], tan_v0 = s.bonds.tangential[0], tor_v0 = s.bonds.torsion[0], bend_v0 = s.bonds.bending[0];
+  INFO("before the rotation: force " << f0 << " N, shear displacement " << tan0 << " m, torsion " << tor0 << " N m, bending "
+                                     << bend0 << " N m, torque " << t0 << " N m");
+  // Every mode carries load (G J/L0 and E I/L0 times 1e-3 rad: about 1e-9 N m here).
+  REQUIRE(dot(s.p.f[0], Vec3{1, 0, 0}) > 0);
+  REQUIRE(tan0 > 0.5e-6 * L0);
+  REQUIRE(tor0 > 1e-10);
+  REQUIRE(bend0 > 1e-10);
   // Rotate the pair rigidly about an oblique axis through particle 0 for 20,000 steps, then
   // translate it: force magnitudes stay, and the force turns with the pair.
   const Vec3 axis = Vec3{1, 2, 3} / std::sqrt(14.0);
@@ -162,12 +176,39 @@ TEST_CASE("Rigid rotation and translation of a loaded bond produce no change of 
     worst_f = std::max(worst_f, std::fabs(norm(s.p.f[0]) - f0));
     worst_t = std::max(worst_t, std::fabs(norm(s.p.t[0]) - t0));
   }
-  CHECK(worst_f < 1e-6 * f0);
-  CHECK(worst_t < 1e-5 * t0);
-  CHECK(norm(s.bonds.tangential[0]) == Approx(tan0).epsilon(1e-6));
-  // The force on 0 still points along the (rotated) bond, as before the rotation.
   const Vec3 n = (s.p.x[1] - s.p.x[0]) / norm(s.p.x[1] - s.p.x[0]);
-  CHECK(dot(s.p.f[0], n) / norm(s.p.f[0]) > 0.99);
+  const double dtan = std::fabs(norm(s.bonds.tangential[0]) / tan0 - 1), dtor = std::fabs(norm(s.bonds.torsion[0]) / tor0 - 1),
+               dbend = std::fabs(norm(s.bonds.bending[0]) / bend0 - 1);
+  const double off_axis = std::fabs(std::fabs(dot(s.bonds.torsion[0], n)) / tor0 - 1),
+               bend_along = std::fabs(dot(s.bonds.bending[0], n)) / bend0, tan_along = std::fabs(dot(s.bonds.tangential[0], n)) / tan0;
+  INFO("after 4 rad: relative change of |F| " << worst_f / f0 << ", |T| " << worst_t / t0 << ", shear " << dtan << ", torsion "
+                                             << dtor << ", bending " << dbend << "; torsion off the axis " << off_axis
+                                             << ", bending and shear along it " << bend_along << ", " << tan_along);
+  // In the pair's own frame nothing changed: each vector is its value before, turned with the pair
+  // (measured: within 3.3e-9 after 20,000 turns of 2e-4 rad).
+  const double th = Om * s.dt * 20000;
+  auto turned = [&](const Vec3& now, const Vec3& before) { return norm(now - rotate_about(before, axis, th)) / norm(before); };
+  const double dF = turned(s.p.f[0], F0), dT = turned(s.p.t[0], T0), dtan_v = turned(s.bonds.tangential[0], tan_v0),
+               dtor_v = turned(s.bonds.torsion[0], tor_v0), dbend_v = turned(s.bonds.bending[0], bend_v0);
+  INFO("turned with the pair, within: force " << dF << ", torque " << dT << ", shear " << dtan_v << ", torsion " << dtor_v
+                                              << ", bending " << dbend_v);
+  CHECK(dF < 2e-8);
+  CHECK(dT < 2e-8);
+  CHECK(dtan_v < 2e-8);
+  CHECK(dtor_v < 2e-8);
+  CHECK(dbend_v < 2e-8);
+  // Measured: 7e-13 or less, the torsion 2e-12.
+  CHECK(worst_f < 1e-11 * f0);
+  CHECK(worst_t < 1e-11 * t0);
+  CHECK(dtan < 1e-11);
+  CHECK(dtor < 1e-11);
+  CHECK(dbend < 1e-11);
+  // The force on 0 makes the angle with the (rotated) bond it made before the rotation; the
+  // torsion moment lies along it, the bending moment and the shear across it.
+  CHECK(dot(s.p.f[0], n) / norm(s.p.f[0]) == Approx(cos_f0).epsilon(1e-9));
+  CHECK(off_axis < 1e-11);
+  CHECK(bend_along < 1e-11);
+  CHECK(tan_along < 1e-11);
   // Rigid translation.
   const Vec3 shift{1e-3, -2e-3, 5e-4}, x0b = s.p.x[0], x1b = s.p.x[1];
   const double fb = norm(s.p.f[0]);
