@@ -221,7 +221,7 @@ TEST_CASE("Rigid rotation and translation of a loaded bond produce no change of 
   CHECK(norm(s.p.f[0]) == Approx(fb).epsilon(1e-9));
 }
 
-TEST_CASE("Cantilever chain of bonded spheres: tip deflection within 3 % of P L^3 / (3 E I)", "[bond][cantilever]") {
+TEST_CASE("Cantilever chain of bonded spheres: tip deflection within 0.2 % of P L^3 / (3 E I)", "[bond][cantilever]") {
   BondMaterial m = bond_material();
   m.young = 1e8;
   const int n = 21;
@@ -257,7 +257,7 @@ TEST_CASE("Cantilever chain of bonded spheres: tip deflection within 3 % of P L^
     kick(s);
   }
   INFO("tip deflection " << -s.p.x[n - 1].y << " m, Euler-Bernoulli " << expect << " m");
-  CHECK(-s.p.x[n - 1].y == Approx(expect).epsilon(0.03));
+  CHECK(-s.p.x[n - 1].y == Approx(expect).epsilon(2e-3));  // measured: 3.2e-4 short
 }
 
 TEST_CASE("A free bonded cluster conserves momentum, angular momentum and energy", "[bond][conservation]") {

@@ -1,6 +1,7 @@
 // Normal impacts against Hertz theory and the restitution the damping is built for.
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <iomanip>
 
 #include "core/TimeStep.hpp"
 #include "tests/TestSystems.hpp"
@@ -58,13 +59,18 @@ TEST_CASE("Hertz elastic impact: contact time, peak overlap and force, rebound",
   const double estar = 1.0 / (2 * (1 - g.poisson * g.poisson) / g.young);
   const double rstar = R / 2;
   const double m = 2500 * 4.0 / 3.0 * M_PI * R * R * R, mstar = m / 2;
-  const double tc = 2.87 * std::pow(mstar * mstar / (rstar * estar * estar * v), 0.2);
   const double dmax = std::pow(15 * mstar * v * v / (16 * estar * std::sqrt(rstar)), 0.4);
   const double fmax = 4.0 / 3.0 * estar * std::sqrt(rstar) * std::pow(dmax, 1.5);
-  CHECK(r.contact_time == Approx(tc).epsilon(0.01));
-  CHECK(r.max_overlap == Approx(dmax).epsilon(0.01));
-  CHECK(r.max_force == Approx(fmax).epsilon(0.01));
-  CHECK(r.rebound_speed == Approx(v).epsilon(0.001));
+  // tc = 2 dmax/v int_0^1 dx / sqrt(1 - x^(5/2)) = 2 dmax/v B(2/5, 1/2) / (5/2): 2.9432 dmax/v (the
+  // rounded 2.87 (m*^2 / (R* E*^2 v))^(1/5) of the textbooks is 6e-4 high).
+  const double tc = 2 * dmax / v * std::tgamma(0.4) * std::tgamma(0.5) / std::tgamma(0.9) / 2.5;
+  INFO(std::setprecision(10) << "contact time " << r.contact_time / tc - 1 << ", peak overlap " << r.max_overlap / dmax - 1
+                              << ", peak force " << r.max_force / fmax - 1 << ", rebound " << r.rebound_speed / v - 1 << " (relative errors)");
+  // Measured at 2,000 steps a contact: 1.3e-7, 9.4e-8, 1.4e-7 and 3.1e-9.
+  CHECK(r.contact_time == Approx(tc).epsilon(1e-6));
+  CHECK(r.max_overlap == Approx(dmax).epsilon(1e-6));
+  CHECK(r.max_force == Approx(fmax).epsilon(1e-6));
+  CHECK(r.rebound_speed == Approx(v).epsilon(3e-8));
 }
 
 TEST_CASE("Restitution from damping equals e for Hertz-Mindlin and linear laws", "[contact][restitution]") {
