@@ -17,7 +17,10 @@ function(gp_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE granupress_lib gp_catch_main)
   target_compile_options(${name} PRIVATE -Wall -Wextra)
-  catch_discover_tests(${name} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} PROPERTIES ENVIRONMENT "GRANUPRESS_BIN=$<TARGET_FILE:granupress>")
+  # -w NoTests: a name that matches no test case fails instead of passing; exit 77 is a skip
+  # (tests/Skip.hpp), not a pass.
+  catch_discover_tests(${name} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} EXTRA_ARGS -w NoTests
+                       PROPERTIES ENVIRONMENT "GRANUPRESS_BIN=$<TARGET_FILE:granupress>" SKIP_RETURN_CODE 77)
 endfunction()
 
 gp_test(test_contact models/test_contact_impact.cpp models/test_oblique_impact.cpp)
@@ -46,4 +49,9 @@ add_test(NAME "Signals stop a run with a checkpoint that resumes to identical re
 # Two identical runs write identical files (outside /run_info); results.h5 records the settings used.
 add_test(NAME "Identical runs write identical files; results record the scene, version and the settings used"
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/core/test_determinism.sh $<TARGET_FILE:granupress>)
+# The scripts exit 77 when the Python lacks h5py, numpy or matplotlib: reported as skipped.
+set_tests_properties("Plot script writes the figures of a run and of a sweep, and refuses bad files"
+                     "Signals stop a run with a checkpoint that resumes to identical results; kill -9 leaves readable results"
+                     "Identical runs write identical files; results record the scene, version and the settings used"
+                     PROPERTIES SKIP_RETURN_CODE 77)
 add_subdirectory(dyssol)

@@ -14,6 +14,7 @@
 
 #include "core/Calibration.hpp"
 #include "core/JsonReader.hpp"
+#include "tests/Skip.hpp"
 
 using namespace gp;
 using Catch::Matchers::Contains;
@@ -146,8 +147,7 @@ TEST_CASE("Calibration recovers a known bond yield strength from a curve of its 
 
   // Under mpirun the evaluations' runs are spread over the ranks and the log is the same.
   if (std::system("command -v mpirun > /dev/null 2>&1") != 0) {
-    WARN("mpirun not found: the MPI calibration is not tested");
-    return;
+    gp::test::skip_test("mpirun not found: the MPI calibration is not tested (the part before it passed)");
   }
   const std::string mpirun = std::string("mpirun ") + (geteuid() == 0 ? "--allow-run-as-root " : "") + "--oversubscribe -np 2 ";
   const std::string two = std::string(bin) + " calibrate " + dir + "/calib.json --no-plot --max-evaluations 3 --out ";

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # core/plot.py on tiny inputs: a die-pressing results.h5, a crush results.h5 and a sweep.h5 (one failed run).
 # Checks exit 0 and the expected non-empty PNGs, and exit 2 for a missing file, a non-HDF5 file and an HDF5
-# file that is neither kind. Prints SKIP (exit 0) when the Python lacks h5py or matplotlib.
+# file that is neither kind. Prints SKIP (exit 77, skipped for ctest) when the Python lacks h5py or matplotlib.
 #   tests/core/test_plot.sh [path/to/plot.py]       (PYTHON overrides /usr/bin/python3)
 set -u
 here=$(cd "$(dirname "$0")" && pwd)
@@ -10,7 +10,7 @@ py=${PYTHON:-/usr/bin/python3}
 
 if [ ! -x "$py" ] || ! "$py" -c 'import h5py, matplotlib, numpy' 2>/dev/null; then
   echo "SKIP: $py lacks h5py, matplotlib or numpy"
-  exit 0
+  exit 77
 fi
 [ -f "$plot" ] || { echo "FAIL: $plot not found"; exit 1; }
 

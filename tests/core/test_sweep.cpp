@@ -16,6 +16,7 @@
 
 #include "core/Hdf5.hpp"
 #include "core/JsonReader.hpp"
+#include "tests/Skip.hpp"
 #include "core/Sweep.hpp"
 
 using namespace gp;
@@ -267,8 +268,7 @@ TEST_CASE("One process and two worker processes give the same table, bit for bit
 
 TEST_CASE("One and two MPI ranks give the same table as one process", "[sweep][cli][mpi]") {
   if (std::system("command -v mpirun > /dev/null 2>&1") != 0) {
-    WARN("mpirun not found: the MPI sweep is not tested");
-    return;
+    gp::test::skip_test("mpirun not found: the MPI sweep is not tested");
   }
   const fs::path dir = fresh_dir("mpi");
   const fs::path file = write_sweep(dir, "friction.json", friction_sweep());
