@@ -136,7 +136,7 @@ TEST_CASE("Settled bed in a die with wall friction: the base carries less than t
   CHECK(f + axial == Approx(W).epsilon(0.01));  // vertical force balance
 }
 
-TEST_CASE("Frictionless undamped bed conserves total energy to 1e-4 over 1e5 steps", "[bed][energy]") {
+TEST_CASE("Frictionless undamped bed keeps its energy to 1e-3 of the kinetic + elastic energy over 1e5 steps", "[bed][energy]") {
   // Settle a frictionless bed with damping, then switch damping off, shake it (random velocities of
   // 2 cm/s, so contacts open and close) and follow it for 1e5 steps at 0.1 of the Rayleigh step.
   System s = bed(0.0, false, 300, 0.2, 0.0, 1e6, 0.004);
@@ -154,19 +154,23 @@ TEST_CASE("Frictionless undamped bed conserves total energy to 1e-4 over 1e5 ste
   std::uniform_real_distribution<double> u(-0.02, 0.02);
   for (auto& v : s.p.v) v = {u(g), u(g), u(g)};
   k->compute(s);
-  // Potential energy measured from the floor (z = 0), so "relative" means relative to the bed's energy.
+  // The drift is measured against the energy that moves: the kinetic plus elastic energy at the
+  // start. (Against the total with gravity from the floor, 99 % of which is potential energy that
+  // hardly changes, it would look 75 times smaller.)
   auto energy = [&] { return kinetic_energy(s) + gravity_potential(s) + k->contact_energy(s); };
-  const double e0 = energy();
+  const double e0 = energy(), moving0 = kinetic_energy(s) + k->contact_energy(s);
   double worst = 0;
   for (int n = 0; n < 100000; ++n) {
     step(s, *k);
     if (n % 1000 == 0) worst = std::max(worst, std::fabs(energy() - e0));
   }
   const double e1 = energy();
-  INFO("E0 " << e0 << " J, E1 " << e1 << " J, largest deviation " << worst << " J, contacts " << s.contacts_pp);
+  INFO("E0 " << e0 << " J, of which kinetic + elastic " << moving0 << " J; E1 " << e1 << " J, drift " << (e1 - e0) / moving0
+             << ", largest deviation " << worst / moving0 << " of the kinetic + elastic energy, contacts " << s.contacts_pp);
   CHECK(s.contacts_pp > 300);
-  CHECK(std::fabs(e1 - e0) / e0 < 1e-4);
-  CHECK(worst / e0 < 1e-4);
+  // Measured: 1.8e-4 at the end, 2.3e-4 at most.
+  CHECK(std::fabs(e1 - e0) / moving0 < 1e-3);
+  CHECK(worst / moving0 < 1e-3);
 }
 
 TEST_CASE("Results depend on the thread count only through round-off", "[bed][threads]") {
