@@ -239,7 +239,14 @@ void SiloDischargeScene::summary(const System& s, std::map<std::string, double>&
   values["flow_pattern_samples"] = double(ratio_samples_);
   values["stagnant_fraction"] = stagnant;
   values["escaped_particles"] = double(escaped_);
-  values["particles_in_silo_mass_kg"] = total_mass_ - left;
+  // Counted, not inferred: the grains above the outlet and within the fill's settled width (plus a
+  // grain's diameter for the overlap with a wall), so that discharged + in the silo = total is a
+  // check of the bookkeeping (removed grains, mass scaling) and of leaks, not an identity.
+  const double reach = phase_ == Phase::Settle ? 1e300 : silo_half_width_ + mean_diameter_;
+  double in_silo = 0;
+  for (std::size_t i = 0; i < s.p.size(); ++i)
+    if (s.p.x[i].z >= c_.outlet.z && horizontal_distance(s.p.x[i]) <= reach) in_silo += s.p.m[i] / s.mass_scale;
+  values["particles_in_silo_mass_kg"] = in_silo;
   char b[400];
   std::snprintf(b, sizeof b, "  settled after %.4g s: fill height %.4g mm, bulk density %.4g kg/m3%s, mean diameter %.4g mm\n", open_time_,
                 fill_height_ * 1e3, bulk_density_, planar_ ? " (a slab one diameter thick)" : "", d * 1e3);

@@ -179,7 +179,7 @@ TEST_CASE("A silo stopped during its discharge and resumed gives the uninterrupt
 }
 
 TEST_CASE("Flat-bottomed 3D silo: the discharge rate grows as (D - 1.5 d)^2.5 with the orifice (Beverloo)", "[scene][silo]") {
-  std::vector<double> lx, ly;
+  std::vector<double> lx, ly, C;
   for (double D : {0.008, 0.010, 0.012}) {
     const SceneSpec spec = read_scene_text(silo_3d(D).dump(), "beverloo.json");
     const SiloRun r = run(spec, "bev" + std::to_string(int(D * 1e3)));
@@ -189,6 +189,8 @@ TEST_CASE("Flat-bottomed 3D silo: the discharge rate grows as (D - 1.5 d)^2.5 wi
     REQUIRE(std::isfinite(s.at("discharge_rate_kg_s")));
     lx.push_back(std::log(D - 1.5 * s.at("mean_diameter_m")));
     ly.push_back(std::log(s.at("discharge_rate_kg_s")));
+    // Beverloo's prefactor C = W / (rho_b sqrt(g) (D - 1.5 d)^2.5) of this orifice.
+    C.push_back(s.at("discharge_rate_kg_s") / (s.at("bulk_density_kg_m3") * std::sqrt(9.81) * std::pow(D - 1.5 * s.at("mean_diameter_m"), 2.5)));
   }
   // Least-squares slope of ln W on ln(D - k d).
   double mx = 0, my = 0;
@@ -196,7 +198,9 @@ TEST_CASE("Flat-bottomed 3D silo: the discharge rate grows as (D - 1.5 d)^2.5 wi
   double sxy = 0, sxx = 0;
   for (std::size_t k = 0; k < lx.size(); ++k) { sxy += (lx[k] - mx) * (ly[k] - my); sxx += (lx[k] - mx) * (lx[k] - mx); }
   const double n = sxy / sxx;
-  INFO("exponent " << n);
-  CHECK(n > 2.0);
-  CHECK(n < 3.0);
+  const double c_mean = (C[0] + C[1] + C[2]) / 3;
+  INFO("exponent " << n << ", C " << C[0] << ", " << C[1] << ", " << C[2] << " (mean " << c_mean << ")");
+  // Measured: 2.493, and C = 0.612, 0.642, 0.600 (mean 0.618, 6.6 % over Beverloo's 0.58 for spheres).
+  CHECK(n == Approx(2.5).margin(0.1));
+  CHECK(c_mean == Approx(0.58).epsilon(0.2));
 }
