@@ -1,7 +1,7 @@
 // Confined uniaxial compression (seed 004's test) on a small box of grains, in seconds: the lateral
 // pressure ratio lies between 0 and 1; frictional grains (mu = 0.5) transmit less of the vertical
 // pressure sideways than frictionless ones; for the frictional packing the ratio is near Jaky's
-// 1 - sin(phi) for the friction angles such packings have (stated tolerance below); unloading
+// 1 - sin(phi), phi measured on the same grains in a direct shear cell (stated tolerance below); unloading
 // leaves the lid pressure at zero; the effective modulus is positive.
 #include <catch2/catch.hpp>
 
@@ -37,12 +37,34 @@ std::string scene(double mu) {
   return j.dump();
 }
 
-std::map<std::string, double> run(double mu, std::vector<std::vector<double>>* rows = nullptr) {
-  omp_set_num_threads(1);  // 700 grains: one thread is faster than two
-  const SceneSpec spec = read_scene_text(scene(mu), "confined_test.json");
+// The same grains (mu = 0.5) in a Jenike direct shear cell at 10 kPa: their friction angle.
+std::string shear_scene() {
+  json j = {
+      {"scene", "direct_shear"},
+      {"materials", {{{"name", "grain"}, {"density_kg_m3", 1050}, {"young_Pa", 2e7}, {"poisson", 0.25}},
+                     {{"name", "steel"}, {"density_kg_m3", 7800}, {"young_Pa", 2.1e11}, {"poisson", 0.3}}}},
+      {"interactions", {{{"materials", {"grain", "grain"}}, {"restitution", 0.4}, {"sliding_friction", 0.5}},
+                        {{"materials", {"grain", "steel"}}, {"restitution", 0.4}, {"sliding_friction", 0.2}}}},
+      {"particles", {{"generator", "random_insertion"}, {"count", 900}, {"material", "grain"}, {"seed", 5},
+                     {"radius_m", {{"distribution", "uniform"}, {"min_m", 0.00045}, {"max_m", 0.0005}}},
+                     {"region", {{"type", "cylinder"}, {"center_xy_m", {0, 0}}, {"radius_m", 0.0055}, {"z_min_m", 0.0005}, {"z_max_m", 0.022}}}}},
+      {"walls", {{{"name", "cell"}, {"type", "shear_cell"}, {"material", "steel"}, {"diameter_m", 0.012}, {"lower_height_m", 0.003},
+                  {"upper_height_m", 0.003}, {"filling_height_m", 0.017}}}},
+      {"time_step", {{"fraction_of_critical", 0.5}}},
+      {"direct_shear",
+       {{"cell_wall", "cell"}, {"settle", {{"max_time_s", 0.3}, {"min_time_s", 0.1}, {"speed_m_s", 0.01}}},
+        {"normal_stress_Pa", 1e4}, {"servo", {{"max_speed_m_s", 0.02}, {"hold_s", 0.002}}}, {"shear_speed_m_s", 0.05},
+        {"max_displacement_fraction", 0.08}}},
+      {"output", {{"series_interval_s", 1e-4}}}};
+  return j.dump();
+}
+
+std::map<std::string, double> run_text(const std::string& text, const std::string& name, std::vector<std::vector<double>>* rows = nullptr) {
+  omp_set_num_threads(1);  // 700-900 grains: one thread is faster than two
+  const SceneSpec spec = read_scene_text(text, name + ".json");
   BuiltScene b = build_scene(spec, make_scene_controller(spec));
   RunOptions opt;
-  opt.out_dir = (std::filesystem::temp_directory_path() / ("gp_confined_mu" + std::to_string(int(mu * 10)))).string();
+  opt.out_dir = (std::filesystem::temp_directory_path() / ("gp_confined_" + name)).string();
   opt.quiet = true;
   std::ostringstream log;
   const RunOutcome r = run_scene(spec, b, opt, log);
@@ -50,6 +72,10 @@ std::map<std::string, double> run(double mu, std::vector<std::vector<double>>* r
   REQUIRE(r.exit_code == 0);
   if (rows) *rows = r.rows;
   return r.summary;
+}
+
+std::map<std::string, double> run(double mu, std::vector<std::vector<double>>* rows = nullptr) {
+  return run_text(scene(mu), "mu" + std::to_string(int(mu * 10)), rows);
 }
 
 }  // namespace
@@ -66,8 +92,16 @@ TEST_CASE("Confined compression: pressure ratio between 0 and 1, lower with fric
   CHECK(k0 < 1);
   CHECK(k5 > 0);
   CHECK(k5 < k0 - 0.1);
-  // Jaky: K0 = 1 - sin(phi). Dense packings of spheres with mu = 0.5 have friction angles of about
-  // 22-30 degrees (e.g. Thornton 2000), K0 = 0.50-0.63: we allow 0.35-0.70.
+  // Jaky: K0 = 1 - sin(phi), with phi the peak friction angle of the same grains sheared at the
+  // same stress in a direct shear cell.
+  const auto shear = run_text(shear_scene(), "shear");
+  const double phi = std::atan(shear.at("peak_shear_stress_Pa") / shear.at("normal_stress_Pa"));
+  const double jaky = 1 - std::sin(phi);
+  WARN("confined compression: phi " << phi * 180 / M_PI << " deg, Jaky " << jaky << ", K0 " << k5);
+  // Measured: phi = 37.0 deg, 1 - sin(phi) = 0.398, K0 = 0.474 (0.076 above; Jaky's rule is an
+  // empirical one for soils, and loose-poured spheres sit above it). Allowed: 0.25 either side, and
+  // K0 within 0.35-0.70 (K0 = 0.50-0.63 for the 22-30 degrees of dense packings, Thornton 2000).
+  CHECK(k5 == Approx(jaky).margin(0.25));
   CHECK(k5 > 0.35);
   CHECK(k5 < 0.70);
   CHECK(rough.at("effective_modulus_at_10kPa_Pa") > 0);
