@@ -5,7 +5,10 @@
 // theory, as in the benchmarks of Chung & Ooi 2011), with the explicit integrator and CVODE.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <fstream>
 #include <numbers>
 #include <random>
 
@@ -262,4 +265,96 @@ TEST_CASE("Coulomb's cap on the whole force in the CVODE reference: a sliding im
     CHECK(norm(im.v - ref.p.v[0]) < 1e-4 * norm(s0.p.v[0]));
     CHECK(norm(im.w - ref.p.w[0]) * ref.p.r[0] < 1e-4 * norm(s0.p.v[0]));
   }
+}
+
+namespace {
+
+// Oblique impacts of one sphere on a rigid plane at a fixed speed and many angles (the set-up of
+// the benchmarks' oblique test: an aluminium-oxide sphere, R 2.5 mm, 3.9 m/s, mu 0.092, e 0.98).
+struct Rebound {
+  double vt, vn, w;  // tangential and normal velocity, spin about the axis that friction drives
+  double jn_plus;    // compressive normal impulse [N s]
+};
+Material alumina() { return Material{"aluminium oxide", 4000.0, 3.8e11, 0.23}; }
+
+System angled_impact(double angle_deg) {
+  Interaction ia;
+  ia.restitution = 0.98;
+  ia.sliding_friction = 0.092;
+  System s;
+  s.materials = {alumina(), Material{"rigid plane", 7800.0, 2.1e11, 0.3, true}};
+  s.interactions.resize(2);
+  s.interactions.set(0, 0, ia);
+  s.interactions.set(0, 1, ia);
+  s.gravity = {};
+  constexpr double R = 2.5e-3, v = 3.9;
+  const double a = angle_deg * std::numbers::pi / 180;
+  s.p.add({0, 0, R * (1 + 1e-9)}, R, 4000, 0, {v * std::sin(a), 0, -v * std::cos(a)});
+  Wall w;
+  w.type = Wall::Type::Plane;
+  w.point = {0, 0, 0};
+  w.normal = {0, 0, 1};
+  w.material = 1;
+  w.name = "plane";
+  s.walls.push_back(w);
+  s.search.skin = 0.5 * R;
+  return s;
+}
+
+Rebound explicit_rebound(double angle_deg, double dt_fraction) {
+  System s = angled_impact(angle_deg);
+  auto k = kernel(s);
+  s.dt = k->min_contact_time(s, 3.9) * dt_fraction;
+  start(s, *k, s.search.skin);
+  double jn = std::max(s.p.f[0].z, 0.0) * s.dt;
+  for (int n = 0; n < int(3 / dt_fraction); ++n) {
+    step(s, *k);
+    jn += std::max(s.p.f[0].z, 0.0) * s.dt;
+  }
+  return {s.p.v[0].x, s.p.v[0].z, s.p.w[0].y, jn};
+}
+
+}  // namespace
+
+TEST_CASE("Oblique impacts on a rigid plane at 2-85 degrees: the explicit run against CVODE, and the sliding branch of rigid-body theory",
+          "[contact][coulomb][oblique][sundials]") {
+  const double v = 3.9, R = 2.5e-3, mu = 0.092, e = 0.98;
+  const double m = 4000 * 4.0 / 3.0 * std::numbers::pi * R * R * R;
+  std::ofstream* csv = nullptr;
+  std::ofstream file;
+  if (const char* path = std::getenv("GP_OBLIQUE_CSV")) {
+    file.open(path);
+    file << "angle_deg,vt_ratio_explicit,vt_ratio_cvode,w_R_over_v_explicit,w_R_over_v_cvode,vt_ratio_sliding,w_R_over_v_sliding\n";
+    csv = &file;
+  }
+  double worst = 0;
+  for (double angle : {2.0, 5.0, 10.0, 15.0, 20.0, 25.0, 30.0, 35.0, 40.0, 50.0, 60.0, 70.0, 85.0}) {
+    const double a = angle * std::numbers::pi / 180, vt0 = v * std::sin(a), vn0 = v * std::cos(a);
+    // CVODE on the same laws.
+    System ref = angled_impact(angle);
+    auto k = kernel(ref);
+    const double tc = k->min_contact_time(ref, v);
+    const ReferenceReport rep = integrate_reference(ref, *k, nullptr, 3 * tc, 1e-10);
+    const Rebound ex = explicit_rebound(angle, 1.0 / 200);
+    const double err = std::max({std::abs(ex.vt - ref.p.v[0].x), std::abs(ex.vn - ref.p.v[0].z), R * std::abs(ex.w - ref.p.w[0].y)}) / v;
+    worst = std::max(worst, err);
+    INFO("angle " << angle << " deg: CVODE slide->stick " << rep.slide_to_stick << ", explicit vt'/vt " << ex.vt / vt0
+                  << " (CVODE " << ref.p.v[0].x / vt0 << "), error " << err);
+    CHECK(err < 2e-3);
+    CHECK(ex.vn / vn0 == Approx(e).epsilon(0.01));  // the normal restitution is the set one
+    // Gross sliding (tan(angle) > 7/2 mu (1 + e), above 32.5 degrees): rigid-body theory with the
+    // friction impulse mu Jn+, exactly; and with the net impulse m (1 + e) vn within 0.5 % (e near 1).
+    const double sliding_vt = vt0 - mu * (1 + e) * vn0, sliding_w = 5 * mu * (1 + e) * vn0 / (2 * R);
+    if (std::tan(a) > 3.5 * mu * (1 + e) * 1.2) {
+      CHECK(ex.vt == Approx(vt0 - mu * ex.jn_plus / m).epsilon(1e-6));
+      CHECK(ex.w == Approx(5 * mu * ex.jn_plus / (2 * m * R)).epsilon(1e-6));
+      CHECK(ex.vt == Approx(sliding_vt).epsilon(5e-3));
+      CHECK(ex.w == Approx(sliding_w).epsilon(5e-3));
+      CHECK(rep.slide_to_stick == 0);
+    }
+    if (csv)
+      *csv << angle << "," << ex.vt / vt0 << "," << ref.p.v[0].x / vt0 << "," << ex.w * R / v << "," << ref.p.w[0].y * R / v << ","
+           << sliding_vt / vt0 << "," << sliding_w * R / v << "\n";
+  }
+  WARN("oblique impacts: largest explicit - CVODE difference " << worst << " of the impact speed at tc/200");
 }
