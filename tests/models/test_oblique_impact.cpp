@@ -15,12 +15,16 @@ TEST_CASE("Mindlin no-slip stiffness while sticking, Coulomb cap while sliding",
   ia.restitution = 1.0;  // no damping: the static spring alone
   ia.sliding_friction = 0.5;
   const HertzMindlin::Params p = HertzMindlin::make(g, g, ia, ContactOptions{});
+  // E* and G* of two equal spheres from E and nu, here and not from the law's parameters:
+  // 1/E* = 2 (1 - nu^2)/E, 1/G* = 2 (2 - nu)/G with G = E/(2 (1 + nu)).
+  const double estar = g.young / (2 * (1 - g.poisson * g.poisson));
+  const double gstar = g.young / (2 * (1 + g.poisson)) / (2 * (2 - g.poisson));
   const double R = 1e-3, rstar = R / 2, delta = 1e-6;
   ContactKinematics k{{1, 0, 0}, delta, rstar, 1e-6, 0.0, {0, 1e-3, 0}};
   ContactState s;
   const double dt = 1e-6;  // each call adds 1 nm of tangential displacement
   const double a = std::sqrt(rstar * delta);
-  const double st = 8 * p.gstar * a, fn = 4.0 / 3.0 * p.estar * std::sqrt(rstar) * std::pow(delta, 1.5);
+  const double st = 8 * gstar * a, fn = 4.0 / 3.0 * estar * std::sqrt(rstar) * std::pow(delta, 1.5);
   ContactForce cf{};
   int n = 0;
   for (; n < 10; ++n) cf = HertzMindlin::force(p, k, s.xi, dt);
@@ -37,6 +41,17 @@ TEST_CASE("Mindlin no-slip stiffness while sticking, Coulomb cap while sliding",
   const double before = cf.ft.y;
   cf = HertzMindlin::force(p, k, s.xi, dt);
   CHECK(cf.ft.y - before == Approx(st * 1e-9).epsilon(1e-9));
+  // Damped (e = 0.5), sticking: Ft = -St xi - ct vt with ct = 2 sqrt(5/6) |beta| sqrt(St m*) and
+  // beta = ln e / sqrt(ln^2 e + pi^2) (Tsuji et al. 1992), written out here from e.
+  ia.restitution = 0.5;
+  ia.sliding_friction = 10;  // far from the cap
+  const HertzMindlin::Params pd = HertzMindlin::make(g, g, ia, ContactOptions{});
+  const double le = std::log(0.5), beta = le / std::sqrt(le * le + 3.14159265358979323846 * 3.14159265358979323846);
+  const double ct = 2 * std::sqrt(5.0 / 6.0) * std::abs(beta) * std::sqrt(st * k.mstar);
+  ContactState sd;
+  k.vt = {0, 1e-3, 0};
+  const ContactForce cd = HertzMindlin::force(pd, k, sd.xi, dt);
+  CHECK(-cd.ft.y == Approx(st * 1e-9 + ct * 1e-3).epsilon(1e-12));
 }
 
 TEST_CASE("Oblique impact in the sliding regime follows impulse theory", "[contact][oblique]") {

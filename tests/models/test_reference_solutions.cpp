@@ -266,8 +266,9 @@ TEST_CASE("Head-on Hertz impact: convergence to the CVODE solution, undamped and
     INFO("restitution " << e << ": order " << p);
     // Undamped: second order, the onset of contact (delta^1.5) costs little. Damped: the damping
     // force uses the half-step velocity, which makes it first order.
-    if (e == 1.0) CHECK(p > 1.8);
-    else CHECK(p > 0.9);
+    // (Measured: 2.00 and 1.07.)
+    if (e == 1.0) CHECK(p == Approx(2.0).margin(0.15));
+    else CHECK(p == Approx(1.07).margin(0.15));
     CHECK(at(pts, 0.3).error < 1e-2);  // at 0.3 of the limit (most scenes' setting): under 1 % of the travel
   }
 }
@@ -300,6 +301,11 @@ TEST_CASE("Oblique Hertz-Mindlin impact with friction: stick, slide and the CVOD
     const double lscale = s0.p.m[0] * 0.2 * s0.p.r[0];
     CHECK(norm(p1 - p0) < 1e-10 * s0.p.m[0] * 0.2);
     INFO("angular momentum change " << norm(l1 - l0) / lscale);
+    // Not to round-off: each sphere's tangential force acts at its own surface point, r_i n and
+    // -r_j n from the centres, which lie delta apart, so the pair of forces has a moment of order
+    // delta |Ft| (as in every DEM code). Measured 3.4e-5 and 5.7e-5 of m v R; a torque on one sphere
+    // only, or a wrong lever arm, gives order 1.
+    CHECK(norm(l1 - l0) < 1.5e-4 * lscale);
     // Coulomb: the tangential impulse is at most mu times the normal one (x is the line of centres).
     const Vec3 J = (ref.p.v[0] - s0.p.v[0]) * s0.p.m[0];
     const double jt = std::hypot(J.y, J.z), jn = std::abs(J.x);
@@ -314,8 +320,10 @@ TEST_CASE("Oblique Hertz-Mindlin impact with friction: stick, slide and the CVOD
     const double p = slope(pts);
     for (const auto& q : pts) WARN("oblique impact e = " << e << ": dt = " << q.fraction << " of the limit, state error " << q.error);
     INFO("order " << p);
-    // The stick-slip switch is met at a step boundary, not at its time: first order at least.
-    CHECK(p > 0.9);
+    // Undamped the stick-slip switch is continuous in force: second order (measured 2.03). Damped,
+    // the damping uses the half-step velocity: first order (measured 1.06).
+    if (e == 1.0) CHECK(p == Approx(2.03).margin(0.15));
+    else CHECK(p == Approx(1.06).margin(0.15));
     CHECK(at(pts, 0.3).error < 1e-2);  // at 0.3 of the limit (most scenes' setting)
   }
 }
