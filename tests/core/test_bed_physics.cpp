@@ -136,6 +136,67 @@ TEST_CASE("Settled bed in a die with wall friction: the base carries less than t
   CHECK(f + axial == Approx(W).epsilon(0.01));  // vertical force balance
 }
 
+namespace {
+
+// A settled bed of n grains in the 6 mm die with wall friction 0.5, whose floor then sinks at 5 mm/s
+// so that the bed slides down the die and the wall friction is fully mobilised (Janssen's state):
+// the base force, the weight, the die's friction (axial) and normal force averaged while it sinks,
+// and the bed's height.
+struct DieBed {
+  double base = 0, weight = 0, axial = 0, normal = 0, height = 0;
+};
+
+DieBed sinking_die_bed(int n) {
+  System s = bed(0.5, true, n, 0.3, 0.5, 5e6, 0.006);
+  auto k = kernel(s);
+  s.dt = 0.2 * rayleigh_time_step(s);
+  start(s, *k, 1e-4);
+  settle(s, *k);
+  const double v = 5e-3;
+  DieBed b;
+  const int ramp = 2000, nav = 2000;
+  for (int i = 0; i < ramp + nav; ++i) {
+    s.walls[0].point.z -= v * s.dt;
+    s.walls[0].velocity = {0, 0, -v};
+    step(s, *k);
+    if (i < ramp) continue;
+    b.base += s.walls[0].normal_force / nav;
+    b.axial += -s.walls[1].force.z / nav;  // the die holds the bed up through friction
+    b.normal += s.walls[1].normal_force / nav;
+  }
+  b.weight = total_weight(s);
+  for (std::size_t i = 0; i < s.p.size(); ++i) b.height = std::max(b.height, s.p.x[i].z + s.p.r[i] - s.walls[0].point.z);
+  return b;
+}
+
+}  // namespace
+
+TEST_CASE("Beds sliding down a die follow Janssen's law", "[bed][janssen]") {
+  // Janssen: the base carries F = W (lambda/H) (1 - exp(-H/lambda)), lambda = D / (4 mu K), the rest
+  // hanging on the die by friction. lambda from a bed with H/D about 5 predicts the base force of
+  // one half as tall. (The spheres roll along the die as well as slide: the friction carried is 0.4
+  // of mu_w times the die's normal force, so lambda is the bed's own, not D / (4 mu_w K).)
+  const double D = 0.006;
+  const DieBed tall = sinking_die_bed(1200), low = sinking_die_bed(600);
+  for (const DieBed* b : {&tall, &low}) {
+    INFO("H " << b->height << " m: base " << b->base << " N, die friction " << b->axial << " N, weight " << b->weight << " N");
+    CHECK(b->base + b->axial == Approx(b->weight).epsilon(0.08));  // measured: 2.4 % and 0.2 % short (still settling)
+    CHECK(b->base < 0.5 * b->weight);
+  }
+  // lambda from the tall bed: F/W = (lambda/H) (1 - exp(-H/lambda)) falls as H/lambda grows.
+  auto ratio = [](double H, double lambda) { return lambda / H * (1 - std::exp(-H / lambda)); };
+  double lo = 1e-5, hi = 1.0;
+  for (int it = 0; it < 200; ++it) {
+    const double mid = std::sqrt(lo * hi);
+    (ratio(tall.height, mid) < tall.base / tall.weight ? lo : hi) = mid;
+  }
+  const double lambda = lo, predicted = low.weight * ratio(low.height, lambda);
+  INFO("lambda " << lambda << " m (lambda / D " << lambda / D << "); low bed: base " << low.base << " N, Janssen " << predicted
+                 << " N; hydrostatic " << low.weight << " N, in proportion to the weight " << low.weight * tall.base / tall.weight << " N");
+  // Measured: 4.7 % (a hydrostatic bed would be 190 % over, a base force in proportion to the weight 43 % under).
+  CHECK(low.base == Approx(predicted).epsilon(0.15));
+}
+
 TEST_CASE("Frictionless undamped bed keeps its energy to 1e-3 of the kinetic + elastic energy over 1e5 steps", "[bed][energy]") {
   // Settle a frictionless bed with damping, then switch damping off, shake it (random velocities of
   // 2 cm/s, so contacts open and close) and follow it for 1e5 steps at 0.1 of the Rayleigh step.
