@@ -2,6 +2,10 @@
 // dry (w < 5 wt.%) and the wet (w >= 10 wt.%) Table 4 parameters. The paper's trend (Fig. 4, 9):
 // wetter granules give lower stress; we require the stress at 30 % strain of the wet group to be
 // below 0.9 x that of the dry group, and the mass balance to give the wet density from the water.
+// That holds with the bonds alone (contact_between_bonded off). With contacts between bonded
+// particles, the default, the bed is several times stiffer and the moisture effect of this small
+// bed is gone (measured: dry 5.27, wet 5.40 MPa at 30 %, against 0.86 and 0.30 with the bonds
+// alone): the porcelain issue's finding, checked here as the stiffening.
 #include <catch2/catch.hpp>
 
 #include <filesystem>
@@ -16,11 +20,12 @@ using namespace gp;
 
 namespace {
 
-std::map<std::string, double> press(double w_percent) {
+std::map<std::string, double> press(double w_percent, bool contact_between_bonded) {
   std::ifstream in("scenes/porcelain/die_pressing.json");
   REQUIRE(in);
   json j = json::parse(in);
   j["moisture"]["value_percent"] = w_percent;
+  j["bonds"]["contact_between_bonded"] = contact_between_bonded;
   j["particles"]["granule_bed"]["types"][0]["count"] = 8;
   j["particles"]["granule_bed"]["types"][0]["granule"]["target_count"] = 60;
   j["particles"]["granule_bed"]["candidates"] = 200;
@@ -33,7 +38,9 @@ std::map<std::string, double> press(double w_percent) {
   const SceneSpec spec = read_scene_text(j.dump(), "scenes/porcelain/die_pressing.json");
   BuiltScene b = build_scene(spec, make_scene_controller(spec));
   RunOptions opt;
-  opt.out_dir = (std::filesystem::temp_directory_path() / ("gp_porcelain_w" + std::to_string(int(w_percent)))).string();
+  opt.out_dir = (std::filesystem::temp_directory_path() /
+                 ("gp_porcelain_w" + std::to_string(int(w_percent)) + (contact_between_bonded ? "_touching" : "_bonds_alone")))
+                    .string();
   opt.quiet = true;
   std::ostringstream log;
   const RunOutcome r = run_scene(spec, b, opt, log);
@@ -44,12 +51,18 @@ std::map<std::string, double> press(double w_percent) {
 
 }  // namespace
 
-TEST_CASE("Porcelain pressing: the wet group gives lower stress than the dry group", "[scene][porcelain][moisture]") {
-  const auto dry = press(1.5), wet = press(12.5);
+TEST_CASE("Porcelain pressing: wet below dry with the bonds alone, and bonded contacts stiffen the bed",
+          "[scene][porcelain][moisture]") {
+  const auto dry = press(1.5, false), wet = press(12.5, false);
   const double s_dry = dry.at("stress_at_strain_0.30_Pa"), s_wet = wet.at("stress_at_strain_0.30_Pa");
-  INFO("stress at 30 % strain: dry " << s_dry << " Pa, wet " << s_wet << " Pa");
+  const auto dry_t = press(1.5, true), wet_t = press(12.5, true);
+  const double s_dry_t = dry_t.at("stress_at_strain_0.30_Pa"), s_wet_t = wet_t.at("stress_at_strain_0.30_Pa");
+  INFO("stress at 30 % strain, bonds alone: dry " << s_dry << " Pa, wet " << s_wet << " Pa; with bonded contacts: dry "
+                                                  << s_dry_t << " Pa, wet " << s_wet_t << " Pa");
   CHECK(s_dry > 0);
   CHECK(s_wet < 0.9 * s_dry);
+  CHECK(s_dry_t > 2 * s_dry);  // the bonded pairs no longer pass through each other
+  CHECK(s_wet_t > 2 * s_wet);
   // Same bed: the dry density is the same; the wet one carries each run's water (X = w / (100 - w)).
   const double dd = dry.at("green_density_dry_at_0.1MPa_kg_m3"), dw = dry.at("green_density_wet_at_0.1MPa_kg_m3");
   CHECK(dw == Approx(dd * (1 + 1.5 / 98.5)).epsilon(1e-9));
