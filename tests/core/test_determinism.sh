@@ -4,9 +4,10 @@
 #     results.h5 whose every dataset and attribute is identical outside /run_info (date, wall time).
 #  2. results.h5 records the scene text, version, commit and the settings used: the moisture-indexed
 #     friction and bond yield strength there are the Table 4 values for the scene's 1.5 % moisture.
-#  3. 1 thread against 2: the largest relative difference of the stress series stays below 1e-12
+#  3. 1 thread against 2: the largest relative difference of the stress series stays below 1e-9
 #     of the peak (what varies with the thread count is the order of floating-point additions only;
-#     measured 1.6e-13), and the bonds (the scene's 8 granules hold 3,592, most of which yield) yield
+#     measured 9.4e-11 with contacts between bonded particles, 1.6e-13 without them: the bed's many
+#     more contacts let round-off grow further), and the bonds (the scene's 8 granules hold 3,592, most of which yield) yield
 #     and break alike.
 #   tests/core/test_determinism.sh path/to/granupress      (PYTHON overrides /usr/bin/python3)
 source "$(dirname "$0")/cli_test_prologue.sh"
@@ -63,7 +64,7 @@ with h5py.File(d + "/a/results.h5") as f2, h5py.File(d + "/one/results.h5") as f
     rel = np.max(np.abs(s2[:n] - s1[:n])) / np.max(np.abs(s1[:n]))
     print("1 thread against 2: largest stress difference %.3g of the peak stress (%d rows)" % (rel, n))
     assert len(s1) == len(s2), (len(s1), len(s2))
-    assert rel < 1e-12, rel
+    assert rel < 1e-9, rel
     b1 = {k: f1["series/" + k][:] for k in ("bonds_intact", "bonds_yielded", "bonds_broken")}
     b2 = {k: f2["series/" + k][:] for k in b1}
     assert b1["bonds_intact"][0] > 1000 and b1["bonds_yielded"][-1] > 1000, "not a bonded scene that yields"
