@@ -31,6 +31,30 @@ inline std::unique_ptr<ForceKernel> kernel(const System& s, const std::string& e
   return make_force_kernel(law, s);
 }
 
+// The floor z = 0, facing +z.
+inline Wall floor_plane(int material) {
+  Wall w;
+  w.type = Wall::Type::Plane;
+  w.point = {0, 0, 0};
+  w.normal = {0, 0, 1};
+  w.material = material;
+  w.name = "floor";
+  return w;
+}
+
+// One sphere of material m (density from m) a hair above a rigid floor, moving at v; no gravity.
+inline System sphere_over_rigid_floor(const Material& m, const Interaction& ia, double radius, const Vec3& v) {
+  System s;
+  s.materials = {m, Material{"rigid floor", 7800.0, 2.1e11, 0.3, true}};
+  s.interactions.resize(2);
+  s.interactions.set(0, 0, ia);
+  s.interactions.set(0, 1, ia);
+  s.gravity = {};
+  s.p.add({0, 0, radius * (1 + 1e-9)}, radius, m.density, 0, v);
+  s.walls.push_back(floor_plane(1));
+  return s;
+}
+
 inline void start(System& s, ForceKernel& k, double skin) {
   s.search.skin = skin;
   rebuild_neighbors(s);

@@ -86,23 +86,28 @@ TEST_CASE("Wall stages: move until a coordinate, hold, move back, move until a f
   CHECK(q.walls[1].normal_force < 0.0505);
 }
 
+namespace {
+// A soft sphere (E 10 MPa) just touching a floor under gravity, mu 0.8, mu_r 0.05, e 0.3: the
+// rolling-resistance tests' set-up.
+System soft_sphere_on_floor(double R) {
+  Interaction ia;
+  ia.restitution = 0.3;
+  ia.sliding_friction = 0.8;
+  ia.rolling_friction = 0.05;
+  System s = one_material_system(Material{"soft", 2500, 1e7, 0.3}, ia);
+  s.gravity = {0, 0, -9.81};
+  s.walls.push_back(floor_plane(0));
+  s.p.add({0, 0, R * 0.999}, R, 2500, 0);
+  return s;
+}
+}  // namespace
+
 TEST_CASE("Rolling resistance decelerates a rolling sphere at 5/7 mu_r g", "[contact][rolling]") {
   // A sphere rolling without slip on a plane under a resisting moment mu_r m g R:
   //   a = -mu_r g / (1 + I/(m R^2)) = -5/7 mu_r g (both rolling models, while the spring one slips).
   for (const std::string model : {"constant_torque", "elastic_plastic"}) {
-    Interaction ia;
-    ia.restitution = 0.3;
-    ia.sliding_friction = 0.8;
-    ia.rolling_friction = 0.05;
-    Material soft{"soft", 2500, 1e7, 0.3};
-    System s = one_material_system(soft, ia);
-    s.gravity = {0, 0, -9.81};
     const double R = 1e-3;
-    Wall floor;
-    floor.type = Wall::Type::Plane;
-    floor.normal = {0, 0, 1};
-    s.walls.push_back(floor);
-    s.p.add({0, 0, R * 0.999}, R, 2500, 0);
+    System s = soft_sphere_on_floor(R);
     auto k = kernel(s, "hertz_mindlin", model);
     s.dt = 0.05 * rayleigh_time_step(s);
     start(s, *k, 0.1 * R);
@@ -124,19 +129,10 @@ TEST_CASE("Elastic rolling spring below its cap: a rocking sphere swings at the 
   //   m x'' = -kt (x - R theta),   I theta'' = -kr theta + R kt (x - R theta)
   // with Mindlin's kt = 8 G* a and the rolling spring kr = kt R*^2 (R* = R on a wall). Started on
   // the slow mode's shape, it swings at the slow mode's frequency, computed here from E and nu.
-  Interaction ia;
-  ia.restitution = 0.3;
-  ia.sliding_friction = 0.8;
-  ia.rolling_friction = 0.05;
-  const Material soft{"soft", 2500, 1e7, 0.3};
-  System s = one_material_system(soft, ia);
-  s.gravity = {0, 0, -9.81};
   const double R = 1e-3;
-  Wall floor;
-  floor.type = Wall::Type::Plane;
-  floor.normal = {0, 0, 1};
-  s.walls.push_back(floor);
-  s.p.add({0, 0, R * 0.999}, R, 2500, 0);
+  System s = soft_sphere_on_floor(R);
+  const Material soft = s.materials[0];
+  Interaction ia = s.interactions.get(0, 0);
   auto k = kernel(s, "hertz_mindlin", "elastic_plastic");
   s.dt = 0.05 * rayleigh_time_step(s);
   start(s, *k, 0.1 * R);

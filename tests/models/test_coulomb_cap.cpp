@@ -61,12 +61,7 @@ Violations random_contacts(const std::string& law, const ContactOptions& opt, un
   ia.ks = ia.kn * (0.2 + u(rng));
   System s = one_material_system(glass(), ia, true);
   s.gravity = {};
-  Wall w;
-  w.type = Wall::Type::Plane;
-  w.point = {0, 0, 0};
-  w.normal = {0, 0, 1};
-  w.material = 1;
-  s.walls.push_back(w);
+  s.walls.push_back(floor_plane(1));
   constexpr double R0 = 1e-3, spacing = 10 * R0;
   auto random_unit = [&] {
     Vec3 d{u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5};
@@ -146,33 +141,20 @@ TEST_CASE("Coulomb's cap holds for the whole tangential force at every step of 1
 
 namespace {
 
-// An aluminium-alloy sphere (R 0.1 m, e 0.5, mu 0.4; Chung & Ooi 2011's tests 5-6 material) meeting
-// a rigid plane at 0.2 m/s with 2.29 m/s along it: it slides throughout the contact. Or the same
-// sphere against a second, resting one (the pair path).
+// An aluminium-alloy sphere (R 0.1 m, e 0.5, mu 0.4) meeting a rigid plane at 0.2 m/s with
+// 2.29 m/s along it: it slides throughout the contact. Or the same sphere against a second,
+// resting one (the pair path).
 Material aluminium() { return Material{"aluminium alloy", 2700.0, 7.0e10, 0.33}; }
 
 System sliding_impact(bool against_sphere) {
   Interaction ia;
   ia.restitution = 0.5;
   ia.sliding_friction = 0.4;
-  System s;
-  s.materials = {aluminium(), Material{"rigid plane", 7800.0, 2.1e11, 0.3, true}};
-  s.interactions.resize(2);
-  s.interactions.set(0, 0, ia);
-  s.interactions.set(0, 1, ia);
-  s.gravity = {};
   constexpr double R = 0.1;
-  s.p.add({0, 0, R * (1 + 1e-9)}, R, 2700, 0, {2.29, 0, -0.2});
-  if (against_sphere) {
+  System s = sphere_over_rigid_floor(aluminium(), ia, R, {2.29, 0, -0.2});
+  if (against_sphere) {  // the floor makes way for a second sphere at rest
+    s.walls.clear();
     s.p.add({0, 0, -R * (1 + 1e-9)}, R, 2700, 0);
-  } else {
-    Wall w;
-    w.type = Wall::Type::Plane;
-    w.point = {0, 0, 0};
-    w.normal = {0, 0, 1};
-    w.material = 1;
-    w.name = "plane";
-    s.walls.push_back(w);
   }
   return s;
 }
@@ -281,22 +263,9 @@ System angled_impact(double angle_deg) {
   Interaction ia;
   ia.restitution = 0.98;
   ia.sliding_friction = 0.092;
-  System s;
-  s.materials = {alumina(), Material{"rigid plane", 7800.0, 2.1e11, 0.3, true}};
-  s.interactions.resize(2);
-  s.interactions.set(0, 0, ia);
-  s.interactions.set(0, 1, ia);
-  s.gravity = {};
   constexpr double R = 2.5e-3, v = 3.9;
   const double a = angle_deg * std::numbers::pi / 180;
-  s.p.add({0, 0, R * (1 + 1e-9)}, R, 4000, 0, {v * std::sin(a), 0, -v * std::cos(a)});
-  Wall w;
-  w.type = Wall::Type::Plane;
-  w.point = {0, 0, 0};
-  w.normal = {0, 0, 1};
-  w.material = 1;
-  w.name = "plane";
-  s.walls.push_back(w);
+  System s = sphere_over_rigid_floor(alumina(), ia, R, {v * std::sin(a), 0, -v * std::cos(a)});
   s.search.skin = 0.5 * R;
   return s;
 }
