@@ -51,7 +51,7 @@ struct ContactSlot {
   int i = -1, j = -1;         // j < 0: a wall contact
   int wall = -1, index = -1;  // the wall and the place in its contact list, or -1 and the pair index
   int prm = 0;
-  bool bonded = false;        // an intact bond joins the pair: the kernel gives it no contact force
+  bool bonded = false;        // an intact bond replaces the contact (contact_between_bonded off): no contact force
   Friction mode = Friction::Out;
   // from the last evaluation
   ContactKinematics k{};

@@ -70,6 +70,7 @@ TEST_CASE("Scene keys for the Coulomb cap, contacts between bonded particles and
 
 TEST_CASE("A bonded scene reads contact_between_bonded and refuses a value that is not a boolean", "[scene][contact_options][bond]") {
   json j = scene("scenes/granule/crush.json");
+  j["bonds"].erase("contact_between_bonded");  // the shipped scene sets it off for now: the default
   SceneSpec on = read_scene_text(j.dump(), "scenes/granule/crush.json");
   CHECK(on.contact_between_bonded);
   j["bonds"]["contact_between_bonded"] = false;
