@@ -18,6 +18,7 @@ namespace {
 // overflowing the neighbour grid or a bond's area later. A scene's particles lie within 1 km of the
 // origin; radii are at most 1 m, as the scene file's size distributions allow.
 constexpr double kMaxCoordinate = 1e3, kMaxRadius = 1.0;
+constexpr double kMaxSpeed = 1e4, kMaxSpin = 1e8;  // [m/s], [rad/s]: far beyond any DEM impact
 // Ids are integers that a double holds exactly.
 constexpr double kMaxId = 9007199254740992.0;  // 2^53
 // A bond's stored L0 may differ from the centre distance by round-off of the file (MUSEN writes
@@ -119,6 +120,14 @@ void read_particle_csv(std::istream& in, const std::string& path, double density
   const CsvTable t = read_csv(in, path);
   const int cx = t.column({"x_m", "x"}, true), cy = t.column({"y_m", "y"}, true), cz = t.column({"z_m", "z"}, true),
             cr = t.column({"radius_m", "radius"}, true), cid = t.column({"id"}, false);
+  // The initial state of an impact or verification scene (optional; absent columns are at rest).
+  const int cv[3] = {t.column({"vx_m_s"}, false), t.column({"vy_m_s"}, false), t.column({"vz_m_s"}, false)};
+  const int cw[3] = {t.column({"wx_rad_s"}, false), t.column({"wy_rad_s"}, false), t.column({"wz_rad_s"}, false)};
+  const std::string speed = "a number from -" + show(kMaxSpeed) + " to " + show(kMaxSpeed) + " [m/s]";
+  const std::string spin = "a number from -" + show(kMaxSpin) + " to " + show(kMaxSpin) + " [rad/s]";
+  auto optional = [&](std::size_t k, int c, double max, const std::string& allowed) {
+    return c >= 0 ? t.number(k, c, -max, max, false, allowed) : 0.0;
+  };
   const std::string coordinate = "a number from -" + show(kMaxCoordinate) + " to " + show(kMaxCoordinate) + " [m]";
   std::vector<std::pair<long, std::size_t>> seen;  // (id, row), to find an id listed twice
   for (std::size_t k = 0; k < t.rows.size(); ++k) {
@@ -128,7 +137,10 @@ void read_particle_csv(std::istream& in, const std::string& path, double density
     const double r = t.number(k, cr, 0, kMaxRadius, true, "a number > 0 and <= " + show(kMaxRadius) + " [m]");
     const long id = cid >= 0 ? t.integer(k, cid) : long(k);
     seen.push_back({id, k});
-    p.add(x, r, density, material);
+    const Vec3 v{optional(k, cv[0], kMaxSpeed, speed), optional(k, cv[1], kMaxSpeed, speed), optional(k, cv[2], kMaxSpeed, speed)};
+    const Vec3 w{optional(k, cw[0], kMaxSpin, spin), optional(k, cw[1], kMaxSpin, spin), optional(k, cw[2], kMaxSpin, spin)};
+    p.add(x, r, density, material, v);
+    p.w.back() = w;
     if (ids) ids->push_back(id);
   }
   // Bonds name particles by id: one id on two rows would make them ambiguous.

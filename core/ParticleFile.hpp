@@ -13,8 +13,9 @@ namespace gp {
 // Appends the spheres of a CSV file; throws std::runtime_error naming the file, the line, the column
 // and the allowed range on bad input (every row is checked; an id listed twice is refused).
 // Columns are found by header name: x_m (or x), y_m, z_m, radius_m (or radius), and optionally id
-// (then returned in ids, so that a bond file can name particles by id; MUSEN's exports work as they are).
-// Other columns are not read. The stream form names the input `path` in its messages.
+// (then returned in ids, so that a bond file can name particles by id; MUSEN's exports work as they are),
+// and the initial velocity and spin vx_m_s, vy_m_s, vz_m_s, wx_rad_s, wy_rad_s, wz_rad_s (each
+// optional, 0 when absent). Other columns are not read. The stream form names the input `path` in its messages.
 void read_particle_csv(const std::string& path, double density, int material, Particles& p,
                        std::vector<long>* ids = nullptr);
 void read_particle_csv(std::istream& in, const std::string& path, double density, int material, Particles& p,

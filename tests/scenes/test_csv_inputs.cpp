@@ -261,3 +261,35 @@ TEST_CASE("A bad bond file in a scene: the scene, /bonds and the file's line, on
   for (const auto& w : warnings) found = found || w.find("1 bond(s) of " + dir + "/b.csv are wider") != std::string::npos;
   CHECK(found);
 }
+
+TEST_CASE("Initial velocity and spin columns are read, checked per cell, and at rest when absent", "[scene][csv][velocity]") {
+  Table t = {{"id", "x", "y", "z", "radius", "vx_m_s", "vz_m_s", "wy_rad_s"},
+             {"0", "0", "0", "0", "0.0004", "1.5", "-0.25", "30"},
+             {"1", "0.001", "0", "0", "0.0004", "0", "0", "-2e3"}};
+  Particles p;
+  std::vector<long> ids;
+  REQUIRE(read_particles(t, p, ids).empty());
+  CHECK(p.v[0].x == 1.5);
+  CHECK(p.v[0].y == 0.0);  // no vy column: at rest along y
+  CHECK(p.v[0].z == -0.25);
+  CHECK(p.w[0].y == 30.0);
+  CHECK(p.w[1].y == -2e3);
+  CHECK(p.w[1].x == 0.0);
+  // Each cell of those columns replaced in turn: refused with line, column and range.
+  for (int c : {5, 6, 7})
+    for (const char* bad : {"NaN", "1e308", "", "fast"}) {
+      Table m = t;
+      m[1][c] = bad;
+      Particles q;
+      std::vector<long> qi;
+      const std::string why = read_particles(m, q, qi);
+      INFO(t[0][c] << " = \"" << bad << "\": " << why);
+      CHECK(why.find("p.csv:2: " + t[0][c] + ": ") != std::string::npos);
+      CHECK(why.find(c == 7 ? "[rad/s]" : "[m/s]") != std::string::npos);
+    }
+  // Without the columns every particle starts at rest.
+  Particles r;
+  std::vector<long> ri;
+  REQUIRE(read_particles(kParticles, r, ri).empty());
+  for (std::size_t i = 0; i < r.size(); ++i) CHECK((norm(r.v[i]) == 0.0 && norm(r.w[i]) == 0.0));
+}
