@@ -123,6 +123,7 @@ void read_particle_csv(std::istream& in, const std::string& path, double density
   // The initial state of an impact or verification scene (optional; absent columns are at rest).
   const int cv[3] = {t.column({"vx_m_s"}, false), t.column({"vy_m_s"}, false), t.column({"vz_m_s"}, false)};
   const int cw[3] = {t.column({"wx_rad_s"}, false), t.column({"wy_rad_s"}, false), t.column({"wz_rad_s"}, false)};
+  const int cfix = t.column({"fixed"}, false);  // 1: held in place (an anvil), still receiving forces
   const std::string speed = "a number from -" + show(kMaxSpeed) + " to " + show(kMaxSpeed) + " [m/s]";
   const std::string spin = "a number from -" + show(kMaxSpin) + " to " + show(kMaxSpin) + " [rad/s]";
   auto optional = [&](std::size_t k, int c, double max, const std::string& allowed) {
@@ -139,8 +140,11 @@ void read_particle_csv(std::istream& in, const std::string& path, double density
     seen.push_back({id, k});
     const Vec3 v{optional(k, cv[0], kMaxSpeed, speed), optional(k, cv[1], kMaxSpeed, speed), optional(k, cv[2], kMaxSpeed, speed)};
     const Vec3 w{optional(k, cw[0], kMaxSpin, spin), optional(k, cw[1], kMaxSpin, spin), optional(k, cw[2], kMaxSpin, spin)};
+    const double fixed = cfix >= 0 ? t.number(k, cfix, 0, 1, false, "0 (free) or 1 (fixed)") : 0.0;
+    if (fixed != 0 && fixed != 1) throw std::runtime_error(t.where(k, cfix) + ": found " + show(fixed) + ", allowed: 0 (free) or 1 (fixed)");
     p.add(x, r, density, material, v);
     p.w.back() = w;
+    if (fixed == 1) p.fix(p.size() - 1);
     if (ids) ids->push_back(id);
   }
   // Bonds name particles by id: one id on two rows would make them ambiguous.

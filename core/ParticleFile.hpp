@@ -15,7 +15,8 @@ namespace gp {
 // Columns are found by header name: x_m (or x), y_m, z_m, radius_m (or radius), and optionally id
 // (then returned in ids, so that a bond file can name particles by id; MUSEN's exports work as they are),
 // and the initial velocity and spin vx_m_s, vy_m_s, vz_m_s, wx_rad_s, wy_rad_s, wz_rad_s (each
-// optional, 0 when absent). Other columns are not read. The stream form names the input `path` in its messages.
+// optional, 0 when absent), and fixed (0 or 1: held in place, Particles::fix). Other columns are
+// not read. The stream form names the input `path` in its messages.
 void read_particle_csv(const std::string& path, double density, int material, Particles& p,
                        std::vector<long>* ids = nullptr);
 void read_particle_csv(std::istream& in, const std::string& path, double density, int material, Particles& p,

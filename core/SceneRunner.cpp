@@ -247,6 +247,7 @@ BuiltScene build_scene(const SceneSpec& spec, std::unique_ptr<SceneController> c
         for (std::size_t k = first; k < s.p.size(); ++k) {
           s.p.r[k] *= f;
           s.p.m[k] *= f * f * f;
+          if (s.p.fixed(k)) continue;  // held in place: no 1/m to update
           s.p.inv_m[k] = 1 / s.p.m[k];
           s.p.inv_inertia[k] = 1 / (0.4 * s.p.m[k] * s.p.r[k] * s.p.r[k]);
         }

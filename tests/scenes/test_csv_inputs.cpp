@@ -262,7 +262,7 @@ TEST_CASE("A bad bond file in a scene: the scene, /bonds and the file's line, on
   CHECK(found);
 }
 
-TEST_CASE("Initial velocity and spin columns are read, checked per cell, and at rest when absent", "[scene][csv][velocity]") {
+TEST_CASE("Initial velocity, spin and fixed columns are read, checked per cell, and at rest when absent", "[scene][csv][velocity]") {
   Table t = {{"id", "x", "y", "z", "radius", "vx_m_s", "vz_m_s", "wy_rad_s"},
              {"0", "0", "0", "0", "0.0004", "1.5", "-0.25", "30"},
              {"1", "0.001", "0", "0", "0.0004", "0", "0", "-2e3"}};
@@ -287,6 +287,27 @@ TEST_CASE("Initial velocity and spin columns are read, checked per cell, and at 
       CHECK(why.find("p.csv:2: " + t[0][c] + ": ") != std::string::npos);
       CHECK(why.find(c == 7 ? "[rad/s]" : "[m/s]") != std::string::npos);
     }
+  // A fixed column holds a particle in place (1/m = 0, at rest whatever its velocity cells say).
+  Table f = t;
+  f[0].push_back("fixed");
+  f[1].push_back("1");
+  f[2].push_back("0");
+  Particles pf;
+  std::vector<long> fi;
+  REQUIRE(read_particles(f, pf, fi).empty());
+  CHECK(pf.fixed(0));
+  CHECK(norm(pf.v[0]) == 0.0);
+  CHECK_FALSE(pf.fixed(1));
+  for (const char* bad : {"2", "0.5", "-1", "yes"}) {
+    Table m = f;
+    m[2][8] = bad;
+    Particles q;
+    std::vector<long> qi;
+    const std::string why = read_particles(m, q, qi);
+    INFO("fixed = \"" << bad << "\": " << why);
+    CHECK(why.find("p.csv:3: fixed: ") != std::string::npos);
+    CHECK(why.find("0 (free) or 1 (fixed)") != std::string::npos);
+  }
   // Without the columns every particle starts at rest.
   Particles r;
   std::vector<long> ri;
