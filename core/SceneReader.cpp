@@ -972,6 +972,13 @@ SceneSpec read_scene_text(const std::string& text, const std::string& name) {
     s.series_interval = out->number("series_interval_s", 0, kInf, 0.0, false, "s");
     s.snapshot_interval = out->number("snapshot_interval_s", 0, kInf, 0.0, false, "s");
     s.progress_interval = out->number("progress_interval_s", 0, kInf, 2.0, true, "s");
+    s.extra_series.wall_forces = out->boolean("wall_forces", false);
+    for (double id : out->has("track_particles") ? out->number_array("track_particles", 1) : std::vector<double>{}) {
+      if (id != std::floor(id) || id < 0 || id > 2e9)
+        out->diag().error(out->path() + "/track_particles", "found " + num(id) + ", allowed: particle ids (whole numbers >= 0)");
+      else
+        s.extra_series.tracked.push_back(long(id));
+    }
     out->finish();
   }
   if (s.type == "generic") {

@@ -458,11 +458,17 @@ RunOutcome run_scene(const SceneSpec& spec, BuiltScene& b, const RunOptions& opt
   RunLoopState L;
   std::vector<double> row;
   std::unique_ptr<Results> res_ptr;
+  // The scene type's columns, then those every scene type can add (ExtraSeries).
+  auto series_columns = [&] {
+    std::vector<std::string> cols = c.columns();
+    for (std::string& x : spec.extra_series.columns(s)) cols.push_back(std::move(x));
+    return cols;
+  };
   if (from) {
     // The state was restored: no initial force pass (the forces of the last step are in it).
     L = from->loop;
     L.resumes += 1;
-    res_ptr = std::make_unique<Results>(opt.out_dir, c.columns(), prov, &from->results);
+    res_ptr = std::make_unique<Results>(opt.out_dir, series_columns(), prov, &from->results);
     log << "resumed at step " << s.step << " (t = " << s.time << " s) from " << opt.out_dir << "/checkpoint.h5, resume "
         << L.resumes << "\n";
   } else {
@@ -471,8 +477,9 @@ RunOutcome run_scene(const SceneSpec& spec, BuiltScene& b, const RunOptions& opt
     if (bk) bk->compute(s);
     if (s.planar) constrain_to_plane(s);
     if (s.clumps.size()) clumps_gather(s);  // the first half kick of the clumps needs their forces
-    res_ptr = std::make_unique<Results>(opt.out_dir, c.columns(), prov);
+    res_ptr = std::make_unique<Results>(opt.out_dir, series_columns(), prov);
     c.row(s, row);
+    spec.extra_series.append(s, row);
     res_ptr->add_row(row);
     L.next_series = series_dt;
     L.next_snap = snap_dt;
@@ -653,6 +660,7 @@ RunOutcome run_scene(const SceneSpec& spec, BuiltScene& b, const RunOptions& opt
 
     if (row_due) {
       c.row(s, row);
+      spec.extra_series.append(s, row);
       res.add_row(row);
       L.next_series += series_dt;
       while (L.next_series <= s.time) L.next_series += series_dt;

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "core/ExtraSeries.hpp"
 #include "core/AccuracyRules.hpp"
 #include "core/Wall.hpp"
 #include "core/Clumps.hpp"
@@ -223,6 +224,7 @@ struct SceneSpec {
   double series_interval = 0;      // [s] (0: about 1000 rows)
   double snapshot_interval = 0;    // [s] (0: only first and last)
   double progress_interval = 2.0;  // wall-clock seconds between progress lines
+  ExtraSeries extra_series;        // output.wall_forces, output.track_particles
 
   std::optional<DiePressingSpec> die_pressing;
   std::optional<CrushSpec> crush;
