@@ -255,10 +255,21 @@ void sort_particles(System& s) {
     for (int d = 0; d < 3; ++d) { lo[d] = std::min(lo[d], p.x[i][d]); hi[d] = std::max(hi[d], p.x[i][d]); }
   }
   const double h = 2 * rmax + s.search.skin;
-  const long nx = long((hi.x - lo.x) / h) + 1, ny = long((hi.y - lo.y) / h) + 1;
+  // Cells per axis at most 2^20, so that a key stays below 2^60 even for a bed that has flown apart
+  // (an unstable run, before the monitor stops it); a NaN coordinate goes to cell 0.
+  constexpr long kMaxCells = 1L << 20;
+  auto cells = [&](double extent) {
+    const double c = std::floor(extent / h) + 1;
+    return c < double(kMaxCells) ? long(c) : kMaxCells;
+  };
+  auto cell = [&](double x, double x0, long count) {
+    const double c = std::floor((x - x0) / h);
+    return c >= 0 ? (c < double(count) ? long(c) : count - 1) : 0L;
+  };
+  const long nx = cells(hi.x - lo.x), ny = cells(hi.y - lo.y), nz = cells(hi.z - lo.z);
   std::vector<long> key(n);
   for (int i = 0; i < n; ++i)
-    key[i] = (long((p.x[i].z - lo.z) / h) * ny + long((p.x[i].y - lo.y) / h)) * nx + long((p.x[i].x - lo.x) / h);
+    key[i] = (cell(p.x[i].z, lo.z, nz) * ny + cell(p.x[i].y, lo.y, ny)) * nx + cell(p.x[i].x, lo.x, nx);
   std::vector<int> order(n);
   for (int i = 0; i < n; ++i) order[i] = i;
   std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return key[a] < key[b]; });
