@@ -13,6 +13,7 @@
 #include "core/JsonReader.hpp"
 #include "core/SceneRunner.hpp"
 #include "scenes/SceneTypes.hpp"
+#include "tests/scenes/ShearCellScene.hpp"
 
 using namespace gp;
 
@@ -38,26 +39,7 @@ std::string scene(double mu) {
 }
 
 // The same grains (mu = 0.5) in a Jenike direct shear cell at 10 kPa: their friction angle.
-std::string shear_scene() {
-  json j = {
-      {"scene", "direct_shear"},
-      {"materials", {{{"name", "grain"}, {"density_kg_m3", 1050}, {"young_Pa", 2e7}, {"poisson", 0.25}},
-                     {{"name", "steel"}, {"density_kg_m3", 7800}, {"young_Pa", 2.1e11}, {"poisson", 0.3}}}},
-      {"interactions", {{{"materials", {"grain", "grain"}}, {"restitution", 0.4}, {"sliding_friction", 0.5}},
-                        {{"materials", {"grain", "steel"}}, {"restitution", 0.4}, {"sliding_friction", 0.2}}}},
-      {"particles", {{"generator", "random_insertion"}, {"count", 900}, {"material", "grain"}, {"seed", 5},
-                     {"radius_m", {{"distribution", "uniform"}, {"min_m", 0.00045}, {"max_m", 0.0005}}},
-                     {"region", {{"type", "cylinder"}, {"center_xy_m", {0, 0}}, {"radius_m", 0.0055}, {"z_min_m", 0.0005}, {"z_max_m", 0.022}}}}},
-      {"walls", {{{"name", "cell"}, {"type", "shear_cell"}, {"material", "steel"}, {"diameter_m", 0.012}, {"lower_height_m", 0.003},
-                  {"upper_height_m", 0.003}, {"filling_height_m", 0.017}}}},
-      {"time_step", {{"fraction_of_critical", 0.5}}},
-      {"direct_shear",
-       {{"cell_wall", "cell"}, {"settle", {{"max_time_s", 0.3}, {"min_time_s", 0.1}, {"speed_m_s", 0.01}}},
-        {"normal_stress_Pa", 1e4}, {"servo", {{"max_speed_m_s", 0.02}, {"hold_s", 0.002}}}, {"shear_speed_m_s", 0.05},
-        {"max_displacement_fraction", 0.08}}},
-      {"output", {{"series_interval_s", 1e-4}}}};
-  return j.dump();
-}
+std::string shear_scene() { return test::shear_cell_scene(0.5, 0.0005).dump(); }
 
 std::map<std::string, double> run_text(const std::string& text, const std::string& name, std::vector<std::vector<double>>* rows = nullptr) {
   omp_set_num_threads(1);  // 700-900 grains: one thread is faster than two
