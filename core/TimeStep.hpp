@@ -1,4 +1,4 @@
-// TimeStep: the critical time steps of a scene (shared/design/physics.md, "Time step").
+// TimeStep: the critical time steps of a scene (Rayleigh wave step, Hertz contact time, bond steps).
 #pragma once
 #include <string>
 

@@ -1,5 +1,5 @@
 // BondKinematics: what a beam bond between particle centres i and j sees in one step
-// (shared/design/physics.md, "Solid bonds"), and the rotation of its stored vectors with the bond so
+// (Potyondy & Cundall 2004), and the rotation of its stored vectors with the bond so
 // that a rigid rotation of the pair produces no force (objectivity).
 #pragma once
 #include <cmath>

@@ -1,5 +1,5 @@
 // Solid bond models: a beam between two particle centres with normal, tangential, bending and
-// torsion stiffness (shared/design/physics.md, "Solid bonds"; Potyondy & Cundall 2004).
+// torsion stiffness (Potyondy & Cundall 2004).
 //   ElasticBond: linear elastic, breaks when sigma = Fn/A + |Mt| d/(2I) >= sigma_c or
 //                tau = |Ft|/A + |Mn| d/(2J) >= tau_c.
 //   ElasticPlasticBond: the porcelain paper's bond (MUSEN "elastic perfectly plastic"): return
