@@ -37,7 +37,7 @@ std::vector<std::string> DiePressingScene::columns() const {
           "strain",         "die_wall_force_N", "die_wall_axial_force_N", "floor_force_N", "kinetic_energy_J",
           "contacts",       "wall_contacts",   "green_density_wet_kg_m3", "green_density_dry_kg_m3", "porosity",
           "bonds_intact",   "bonds_broken",    "bonds_yielded",           "coordination",  "inertial_number",
-          "kinetic_to_work_ratio"};
+          "kinetic_to_work_ratio", "pore_pressure_Pa", "saturation"};
 }
 
 void DiePressingScene::start(System& s) {
@@ -76,6 +76,7 @@ void DiePressingScene::save_state(std::vector<double>& out) const {
          at_stress_.density_dry, at_stress_.porosity, double(stress_at_.size())};
   out.insert(out.end(), stress_at_.begin(), stress_at_.end());
   out.insert(out.end(), {unloaded_.height, unloaded_.density_wet, unloaded_.density_dry, unloaded_.porosity, unloaded_.height_at_peak});
+  out.insert(out.end(), {max_pore_pressure_, strain_saturated_, pore_pressure_at_stress_});
 }
 
 void DiePressingScene::load_state(const std::vector<double>& in) {
@@ -91,13 +92,30 @@ void DiePressingScene::load_state(const std::vector<double>& in) {
   for (double& v : stress_at_) v = get();
   unloaded_.height = get(); unloaded_.density_wet = get(); unloaded_.density_dry = get(); unloaded_.porosity = get();
   unloaded_.height_at_peak = get();
+  max_pore_pressure_ = get(); strain_saturated_ = get(); pore_pressure_at_stress_ = get();
 }
 
 double DiePressingScene::strain(const System& s) const {
   if (phase_ == Phase::Settle || h0_ <= 0) return 0;
   return (z0_ - s.walls[punch_].point.z) / h0_;
 }
-double DiePressingScene::stress(const System& s) const { return s.walls[punch_].normal_force / area_; }
+double DiePressingScene::stress(const System& s) const { return s.walls[punch_].normal_force / area_ + pore_pressure(s); }
+
+PoreWater DiePressingScene::pore_water(const System& s) const {
+  PoreWater pw;
+  pw.bulk_modulus = d_.water_bulk_modulus;
+  pw.water_volume = d_.pore_water ? s.water_mass / d_.water_density : 0.0;
+  pw.solid_volume = s.solid_volume;
+  return pw;
+}
+
+double DiePressingScene::confined_volume(const System& s) const { return area_ * (s.walls[punch_].point.z - floor_z_); }
+
+double DiePressingScene::pore_pressure(const System& s) const {
+  // The water is confined by the punch once pressing begins; while the bed settles it is open.
+  if (!d_.pore_water || phase_ == Phase::Settle) return 0;
+  return pore_water(s).pressure(confined_volume(s));
+}
 
 double DiePressingScene::compact_height(const System& s) const {
   if (phase_ == Phase::Press || phase_ == Phase::Hold) return s.walls[punch_].point.z - floor_z_;
@@ -151,7 +169,9 @@ void DiePressingScene::row(const System& s, std::vector<double>& out) const {
          double(yielded),
          s.p.size() > 0 ? 2.0 * double(s.contacts_pp + intact) / double(s.p.size()) : 0.0,
          inertial_number(s),
-         punch_work_ > 0 ? ek / punch_work_ : std::nan("")};
+         punch_work_ > 0 ? ek / punch_work_ : std::nan(""),
+         pore_pressure(s),
+         phase_ == Phase::Settle ? std::nan("") : pore_water(s).saturation(confined_volume(s))};
 }
 
 void DiePressingScene::begin_pressing(System& s) {
@@ -172,8 +192,8 @@ void DiePressingScene::begin_pressing(System& s) {
     press.axis = 2;
     press.value = top - d_.target_strain * h0_;
   } else {
-    press.until = MotionStage::Until::Force;
-    press.value = d_.target_stress * area_;
+    // The scene ends the stage itself when the total stress (grains + pore water) reaches the target.
+    press.until = MotionStage::Until::Forever;
   }
   stages.push_back(press);
   if (d_.hold_time > 0) {
@@ -244,6 +264,7 @@ bool DiePressingScene::after_step(System& s) {
           at_stress_.density_wet = (s.solid_mass + s.water_mass) / V;
           at_stress_.density_dry = s.solid_mass / V;
           at_stress_.porosity = 1 - s.solid_volume / V;
+          pore_pressure_at_stress_ = pore_pressure(s);
         }
         // The quasi-static check counts once the bed carries load (1 % of the report stress): at
         // the first touches the stress is near zero and I = ... sqrt(rho / P) means nothing.
@@ -251,10 +272,16 @@ bool DiePressingScene::after_step(System& s) {
           const double I = inertial_number(s);
           if (I > max_inertial_) { max_inertial_ = I; strain_at_max_inertial_ = e; }
         }
+        const double u = pore_pressure(s);
+        if (u > max_pore_pressure_) max_pore_pressure_ = u;
+        if (std::isnan(strain_saturated_) && d_.pore_water && pore_water(s).saturation(confined_volume(s)) >= 1) strain_saturated_ = e;
         last_strain_ = e;
         last_stress_ = st;
       }
-      const Wall& punch = s.walls[punch_];
+      Wall& punch = s.walls[punch_];
+      if (phase_ == Phase::Press && d_.target_stress > 0 && st >= d_.target_stress && punch.motion.active() &&
+          punch.motion.active()->label == "press")
+        punch.motion.end_stage(punch.point);
       if (phase_ != Phase::Withdraw) unloaded_.height_at_peak = punch.point.z - floor_z_;  // the last loaded height
       if (punch.motion.done()) {
         if (d_.withdraw) measure_unloaded(s);
@@ -370,7 +397,7 @@ void DiePressingScene::summary(const System& s, std::map<std::string, double>& v
     const double w = x.w_wet_percent, X = w / (100 - w);
     const double rho = 1e3 * x.density_a * std::exp(x.density_b * w), phi = 0.01 * x.porosity_a * std::exp(x.porosity_b * w);
     const double rho_s = s.solid_volume > 0 ? s.solid_mass / s.solid_volume : 0;
-    const double bound = (1 + X) / (1 / rho_s + X / 1000.0);
+    const double bound = (1 + X) / (1 / rho_s + X / d_.water_density);
     v["experiment_green_density_wet_kg_m3"] = rho;
     v["experiment_porosity"] = phi;
     v["no_air_green_density_wet_kg_m3"] = bound;
@@ -384,21 +411,38 @@ void DiePressingScene::summary(const System& s, std::map<std::string, double>& v
     if (!std::isnan(unloaded_.height)) compare("after unloading", unloaded_.density_wet, unloaded_.porosity);
     if (!std::isnan(at_stress_.strain) && d_.report_stress == x.pressure) compare("at peak load", at_stress_.density_wet, at_stress_.porosity);
   }
-  // The bed's own no-air bound (its solids with its water filling every pore): a denser compact has
-  // lost volume the model cannot lose. The overlaps of plastic contacts are not volume-conserving,
-  // and the pore water that would carry the load once the air is gone is not modelled.
+  // The bed's own no-air bound (its solids with its water filling every pore). With the pore water
+  // the compact can pass it only by the water's own compression (u / K_w of the water's volume);
+  // without it, a denser compact has lost volume it does not have (the overlaps of plastic
+  // contacts do not conserve volume).
   if (s.solid_mass > 0 && s.solid_volume > 0) {
     const double X = s.water_mass / s.solid_mass;
-    const double own_bound = (1 + X) / (s.solid_volume / s.solid_mass + X / 1000.0);
+    const double own_bound = (1 + X) / (s.solid_volume / s.solid_mass + X / d_.water_density);
     v["no_air_bound_of_the_bed_kg_m3"] = own_bound;
-    const auto beyond = [&](const char* when, double dens) {
-      if (!(dens > own_bound)) return;
+    const auto bound_at = [&](double u) {  // the no-air bound with the water compressed by u
+      const double squeeze = d_.pore_water ? std::max(0.0, 1 - u / d_.water_bulk_modulus) : 1.0;
+      return (1 + X) / (s.solid_volume / s.solid_mass + squeeze * X / d_.water_density);
+    };
+    const auto beyond = [&](const char* when, double dens, double u) {
+      if (!(dens > bound_at(u) * (1 + 1e-6))) return;
       out << "  warning: " << when << " the compact (" << dens / 1e3 << " g/cm3 wet) is denser than its no-air bound ("
           << own_bound / 1e3 << " g/cm3: its solids with its water in every pore): the contacts' overlaps took volume the bed "
-          << "does not have, and the pore water that would carry the load is not modelled\n";
+          << "does not have" << (d_.pore_water ? "\n" : ", and the pore water that would carry the load is off (/die_pressing/pore_water)\n");
     };
-    if (!std::isnan(at_stress_.strain)) beyond(("at " + fmt_mpa(d_.report_stress)).c_str(), at_stress_.density_wet);
-    if (!std::isnan(unloaded_.height)) beyond("after unloading", unloaded_.density_wet);
+    if (!std::isnan(at_stress_.strain)) beyond(("at " + fmt_mpa(d_.report_stress)).c_str(), at_stress_.density_wet, pore_pressure_at_stress_);
+    if (!std::isnan(unloaded_.height)) beyond("after unloading", unloaded_.density_wet, 0.0);
+  }
+  if (d_.pore_water && s.water_mass > 0) {
+    v["max_pore_pressure_Pa"] = max_pore_pressure_;
+    if (!std::isnan(strain_saturated_)) v["strain_saturated"] = strain_saturated_;
+    if (!std::isnan(at_stress_.strain)) v["pore_pressure" + at + "_Pa"] = pore_pressure_at_stress_;
+    if (std::isnan(strain_saturated_))
+      out << "  pore water: the pores never filled (air was left at every strain): the grains carried all the load\n";
+    else
+      out << "  pore water: the pores filled at strain " << strain_saturated_ << "; from there the water carried load, up to "
+          << fmt_stress(max_pore_pressure_)
+          << (std::isnan(at_stress_.strain) ? std::string() : " (" + fmt_stress(pore_pressure_at_stress_) + " of the " + fmt_mpa(d_.report_stress) + ")")
+          << ": the compact can densify no further than its water allows\n";
   }
   long broken = 0, yielded = 0;
   for (std::size_t k = 0; k < s.bonds.size(); ++k) broken += s.bonds.broken[k], yielded += s.bonds.yielded[k];

@@ -4,12 +4,15 @@
 // After the withdrawal the compact is measured as the experiment measures a green body: its height
 // is the top of its highest particle (the compact springs back once the punch leaves it).
 //   strain = punch travel / bed height at the start of pressing
-//   stress = punch force / die cross-section
+//   stress = punch force / die cross-section + pore pressure (the total stress the press reads)
+// The pore water (models/PoreWater.hpp, undrained, on by default) carries load once the compact
+// has no air left; until then its pressure is zero and the stress is the grains' alone.
 #pragma once
 #include <cmath>
 
 #include "core/run/SceneController.hpp"
 #include "core/run/SceneSpec.hpp"
+#include "models/PoreWater.hpp"
 
 namespace gp {
 
@@ -29,7 +32,8 @@ class DiePressingScene final : public SceneController {
   void load_state(const std::vector<double>& in) override;
 
   double strain(const System& s) const;
-  double stress(const System& s) const;
+  double stress(const System& s) const;          // total: the grains' plus the pore water's
+  double pore_pressure(const System& s) const;   // u [Pa], 0 while air is left or without pore water
   double bed_height() const { return h0_; }
 
  private:
@@ -50,6 +54,10 @@ class DiePressingScene final : public SceneController {
   struct Unloaded { double height = std::nan(""), density_wet = 0, density_dry = 0, porosity = 0, height_at_peak = 0; } unloaded_;
   double compact_height(const System& s) const;
   double inertial_number(const System& s) const;
+  PoreWater pore_water(const System& s) const;
+  double confined_volume(const System& s) const;  // die cross-section x (punch - floor) [m^3]
+  // Pore water: the largest pressure, the strain at which the pores first filled, the pressure at the report stress.
+  double max_pore_pressure_ = 0, strain_saturated_ = std::nan(""), pore_pressure_at_stress_ = 0;
 };
 
 }  // namespace gp

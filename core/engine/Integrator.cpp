@@ -127,11 +127,7 @@ void advance_wall_stages(System& s) {
           case MotionStage::Until::Coordinate: end = remaining_travel(w, *st) <= 1e-6 * norm(st->velocity) * s.dt; break;
         }
     }
-    if (end) {
-      w.motion.current++;
-      w.motion.stage_time = 0;
-      w.motion.stage_start = w.point;
-    }
+    if (end) w.motion.end_stage(w.point);
   }
 }
 

@@ -40,6 +40,12 @@ struct WallMotion {
   bool done() const { return current >= int(stages.size()); }
   bool is_static() const { return stages.empty(); }
   const MotionStage* active() const { return done() ? nullptr : &stages[current]; }
+  // Ends the active stage where the wall stands (its end condition met, or a scene's own rule).
+  void end_stage(const Vec3& point) {
+    current++;
+    stage_time = 0;
+    stage_start = point;
+  }
 };
 
 }  // namespace gp

@@ -859,6 +859,12 @@ DiePressingSpec read_die_pressing(JsonObject& o, const SceneSpec& s) {
   d.withdraw_distance = o.number("withdraw_m", 0, kInf, 0.0, false, "m");
   d.relax_time = o.number("relax_s", 0, kInf, 0.0, false, "s");
   if (d.relax_time > 0 && !d.withdraw) o.diag().error(o.path() + "/relax_s", "the compact relaxes after the withdrawal: set \"withdraw\": true");
+  if (auto pw = o.object("pore_water")) {
+    d.pore_water = pw->string("model", {"undrained", "none"}, "undrained") == "undrained";
+    d.water_bulk_modulus = pw->number("bulk_modulus_Pa", 1e6, 1e12, d.water_bulk_modulus, true, "Pa");
+    d.water_density = pw->number("water_density_kg_m3", 1, 1e5, d.water_density, true, "kg/m^3");
+    pw->finish();
+  }
   if (auto e = o.object("experiment")) {
     // The measured compaction laws, usually {"$include": ".../porcelain_paper.json#/compaction_laws"}.
     CompactionReference ref;

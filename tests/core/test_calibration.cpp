@@ -143,7 +143,17 @@ TEST_CASE("Calibration recovers a known bond yield strength from a curve of its 
   const std::string dir = "/tmp/gp_test_calib";
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
-  const std::string base = std::filesystem::absolute("scenes/porcelain/calibration_base.json").string();
+  // The shipped base scene with granules of 30 primaries instead of 60 (half the cost of each of the
+  // ~20 runs; the stress at 30 % strain still halves when the yield strength does, 1.05 -> 0.63 MPa).
+  const std::string base = dir + "/base.json";
+  {
+    json j = json::parse(slurp("scenes/porcelain/calibration_base.json"));
+    j["particles"]["granule_bed"]["types"][0]["granule"]["target_count"] = 30;
+    std::string text = j.dump(1);
+    const std::string rel = "../../data/", abs = std::filesystem::absolute("data").string() + "/";
+    for (std::size_t p = text.find(rel); p != std::string::npos; p = text.find(rel, p + abs.size())) text.replace(p, rel.size(), abs);
+    std::ofstream(base) << text;
+  }
 
   // The "measured" curve: the base scene at its own yield strength, 2 MPa.
   REQUIRE(sh(std::string(bin) + " run " + base + " --out " + dir + "/truth --threads 1 --quiet > " + dir + "/truth.log 2>&1") == 0);
