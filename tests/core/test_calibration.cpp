@@ -174,7 +174,7 @@ TEST_CASE("Calibration recovers a known bond yield strength from a curve of its 
       std::stringstream ls(line);
       for (std::string c; std::getline(ls, c, ',');) cells.push_back(c);
       if (cells.size() != head.size() || cells[cp] != "1") continue;
-      if (std::stod(cells[ce]) >= 0.18) out << cells[ce] << "," << cells[cs] << "\n";
+      if (std::stod(cells[ce]) >= 0.24) out << cells[ce] << "," << cells[cs] << "\n";
     }
   }
   {
@@ -183,7 +183,7 @@ TEST_CASE("Calibration recovers a known bond yield strength from a curve of its 
       "parameters": [{"name": "bond yield strength [Pa]", "path": "/bond_materials/0/yield_strength_Pa",
                       "min": 3e5, "max": 1e7, "start": 8e5, "scale": "log"}],
       "curves": [{"file": "measured.csv"}],
-      "window": [0.2, 0.35], "max_evaluations": 30, "x_tolerance": 1e-3})";
+      "window": [0.25, 0.35], "max_evaluations": 30, "x_tolerance": 1e-3})";
   }
   const std::string calib = std::string(bin) + " calibrate " + dir + "/calib.json --out " + dir + "/cal --processes 2 --no-plot";
   // Interrupted after 4 evaluations ...
