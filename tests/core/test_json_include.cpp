@@ -38,6 +38,8 @@ const Shipped kShipped[] = {
     {"scenes/porcelain/calibration_base.json", false}, {"scenes/granule/crush.json", false},
     {"tests/data/small_press.json", true},         {"scenes/porcelain/bulk_bed.json", true},
 };
+// bulk_bed_default.json includes the materials from the paper's file and its interactions and bonds
+// from data/porcelain/bulk_bed_model.json (checked against the paper's below).
 
 fs::path fresh_dir(const std::string& name) {
   const fs::path d = fs::temp_directory_path() / ("gp_include_" + name);
@@ -122,6 +124,42 @@ TEST_CASE("The default scene's included Table 4 steps follow the moisture: frict
     CHECK(s.interactions.get(1, 2).sliding_friction == mu);
     CHECK(s.interactions.get(0, 3).sliding_friction == 0.3);  // particle-steel
     CHECK(s.interactions.get(2, 3).restitution == 0.5);
+  }
+}
+
+TEST_CASE("The bulk-bed model's data repeat Table 4 unchanged and add only the yield pressure and the bonds' other yields",
+          "[include][scene][moisture]") {
+  // data/porcelain/bulk_bed_model.json copies the paper's interactions and bond material (no merge
+  // in includes): every key the paper gives must be equal, and the additions are exactly those its
+  // _source states.
+  const json paper = read_json_resolved(kData), model = read_json_resolved("data/porcelain/bulk_bed_model.json");
+  REQUIRE(model["interactions"].size() == paper["interactions"].size());
+  for (std::size_t k = 0; k < paper["interactions"].size(); ++k) {
+    INFO("interaction " << k);
+    json m = model["interactions"][k];
+    const json& p = paper["interactions"][k];
+    const bool steel = p["materials"][1] == "steel";
+    CHECK(m.contains("yield_pressure_Pa") != steel);  // the primaries' contacts yield, particle-steel stays elastic
+    m.erase("yield_pressure_Pa");
+    CHECK(m == p);
+  }
+  json b = model["bond_materials"][0];
+  for (const char* k : {"tangential_yield_Pa", "bending_yield_Pa", "torsion_yield_Pa"}) {
+    INFO(k);
+    CHECK(b[k] == paper["bond_materials"][0]["yield_strength_Pa"]);  // Table 4's strength, as in normal
+    b.erase(k);
+  }
+  CHECK(b == paper["bond_materials"][0]);
+  // Read at three moistures, the default bulk scene gets the steps: p_y 1, 0.45, 0.3 GPa.
+  json j = read_json_resolved("scenes/porcelain/bulk_bed_default.json");
+  for (auto [w, py, yield] : {std::tuple{1.5, 1e9, 2e6}, {7.5, 4.5e8, 0.9e6}, {12.5, 3e8, 0.6e6}}) {
+    INFO("w = " << w);
+    j["moisture"]["value_percent"] = w;
+    const SceneSpec s = read_scene_text(j.dump(), "scenes/porcelain/bulk_bed_default.json");
+    CHECK(s.contact_model == "hertz_mindlin_plastic");
+    CHECK(s.interactions.get(0, 1).yield_pressure == py);
+    CHECK(s.interactions.get(0, 3).yield_pressure == 0.0);
+    CHECK(s.bond_materials[0].bending_yield == yield);
   }
 }
 
