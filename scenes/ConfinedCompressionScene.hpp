@@ -10,6 +10,7 @@
 #pragma once
 #include "core/run/SceneController.hpp"
 #include "core/run/SceneSpec.hpp"
+#include "scenes/ConfinedCompressionSpec.hpp"
 #include "core/run/SettleFriction.hpp"
 
 namespace gp {

@@ -12,6 +12,7 @@
 
 #include "core/run/SceneController.hpp"
 #include "core/run/SceneSpec.hpp"
+#include "scenes/DiePressingSpec.hpp"
 #include "models/PoreWater.hpp"
 
 namespace gp {

@@ -4,6 +4,7 @@
 #pragma once
 #include "core/run/SceneController.hpp"
 #include "core/run/SceneSpec.hpp"
+#include "scenes/GranuleCrushSpec.hpp"
 
 namespace gp {
 

@@ -12,6 +12,7 @@
 #pragma once
 #include "core/run/SceneController.hpp"
 #include "core/run/SceneSpec.hpp"
+#include "scenes/SiloDischargeSpec.hpp"
 
 namespace gp {
 

@@ -29,13 +29,13 @@ inline RunOutcome run_quietly(const SceneSpec& spec, BuiltScene& b, const std::s
 // proportional to time. Column 0 is the time, column 1 the phase; phase < 0 (a scene type with one
 // phase and no phase column): stopped half-way through the whole run.
 inline void check_resumes_bit_for_bit(const SceneSpec& spec, const RunOutcome& whole, double phase, const std::string& out_dir,
-                                      MakeController make_controller) {
+                                      SceneTypes types) {
   double t_phase = phase < 0 ? 0.0 : -1.0;
   for (const auto& row : whole.rows)
     if (phase >= 0 && row[1] >= phase && t_phase < 0) t_phase = row[0];
   REQUIRE(t_phase >= 0);
   const double t_end = whole.rows.back()[0];
-  BuiltScene b = build_scene(spec, make_controller(spec));
+  BuiltScene b = build_scene(spec, spec.scene_type->make(spec));
   RunOptions opt;
   opt.out_dir = out_dir;
   std::filesystem::remove_all(opt.out_dir);
@@ -46,7 +46,7 @@ inline void check_resumes_bit_for_bit(const SceneSpec& spec, const RunOutcome& w
   RunOptions again;
   again.quiet = true;
   again.checkpoint_every_s = -1;
-  const RunOutcome r = resume_run(opt.out_dir, again, 1, make_controller, log);
+  const RunOutcome r = resume_run(opt.out_dir, again, 1, types, log);
   INFO(log.str());
   REQUIRE(r.exit_code == 0);
   REQUIRE(r.rows.size() == whole.rows.size());

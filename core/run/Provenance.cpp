@@ -83,47 +83,13 @@ std::string settings_used_json(const SceneSpec& spec, const BuiltScene& b, int t
   json walls = json::array();
   for (const Wall& w : s.walls) walls.push_back({{"name", w.name}, {"material", w.material}, {"stages", w.motion.stages.size()}});
   j["walls"] = walls;
-  if (spec.die_pressing) {
-    const DiePressingSpec& d = *spec.die_pressing;
-    j["die_pressing"] = {{"punch_speed_m_s", d.punch_speed}, {"target_strain", d.target_strain}, {"target_stress_Pa", d.target_stress},
-                         {"hold_time_s", d.hold_time}, {"withdraw", d.withdraw}, {"withdraw_speed_m_s", d.withdraw_speed},
-                         {"settle_max_time_s", d.settle.max_time}, {"settle_min_time_s", d.settle.min_time},
-                         {"settle_speed_m_s", d.settle.speed}, {"settle_gravity_factor", d.settle.gravity_factor},
-                         {"report_strains", d.report_strains}, {"report_stress_Pa", d.report_stress}};
-  }
-  if (spec.crush)
-    j["granule_crush"] = {{"plate_speed_m_s", spec.crush->plate_speed}, {"max_displacement_m", spec.crush->max_displacement}};
-  if (spec.confined)
-    j["confined_compression"] = {{"lid_speed_m_s", spec.confined->lid_speed}, {"reference_pressure_Pa", spec.confined->reference_pressure},
-                                 {"unload", spec.confined->unload}, {"lateral_axis", spec.confined->lateral_axis == 0 ? "x" : "y"},
-                                 {"settle_max_time_s", spec.confined->settle.max_time}, {"settle_speed_m_s", spec.confined->settle.speed},
-                                 {"report_pressures_Pa", spec.confined->report_pressures},
-                                 {"fit_window_fraction", spec.confined->window_fraction}};
-  if (spec.confined && spec.confined->settle.friction) j["confined_compression"]["settle_friction"] = *spec.confined->settle.friction;
-  if (spec.confined && spec.confined->settle.rolling_friction)
-    j["confined_compression"]["settle_rolling_friction"] = *spec.confined->settle.rolling_friction;
-  if (spec.direct_shear) {
-    const DirectShearSpec& d = *spec.direct_shear;
-    j["direct_shear"] = {{"normal_stress_Pa", d.normal_stress}, {"consolidation_stress_Pa", d.consolidation_stress},
-                         {"shear_speed_m_s", d.shear_speed}, {"preshear_displacement_m", d.preshear_displacement},
-                         {"servo_max_speed_m_s", d.servo_speed}, {"servo_integral_time_s", d.servo_integral_time},
-                         {"servo_tolerance", d.servo_tolerance}, {"servo_gain", d.servo_gain}, {"servo_hold_s", d.hold_time}, {"servo_max_wait_s", d.max_hold_time},
-                         {"reading_displacement_fraction", d.reading_fraction}, {"reading_window_fraction", d.reading_window_fraction},
-                         {"max_displacement_fraction", d.max_displacement_fraction}, {"settle_max_time_s", d.settle.max_time},
-                         {"settle_min_time_s", d.settle.min_time}, {"settle_speed_m_s", d.settle.speed},
-                         {"settle_gravity_factor", d.settle.gravity_factor}};
-  }
-  if (spec.silo) {
-    const SiloDischargeSpec& c = *spec.silo;
-    j["silo_discharge"] = {{"orifice_plug", c.plug}, {"outlet_m", {c.outlet.x, c.outlet.y, c.outlet.z}}, {"orifice_m", c.orifice},
-                           {"removal_depth_m", c.removal_depth}, {"max_time_s", c.max_time}, {"stop_fraction", c.stop_fraction},
-                           {"no_flow_time_s", c.no_flow_time}, {"flow_pattern_height_m", c.flow_pattern_height},
-                           {"band_width_m", c.band_width}, {"slot_length_m", c.slot_length},
-                           {"settle_max_time_s", c.settle.max_time}, {"settle_min_time_s", c.settle.min_time},
-                           {"settle_speed_m_s", c.settle.speed}, {"settle_gravity_factor", c.settle.gravity_factor}};
+  // The scene type's own section, as its spec records itself.
+  // (A row without a record key, "generic", records its keys at the top.)
+  if (spec.section && spec.scene_type) {
+    if (spec.scene_type->record_key) j[spec.scene_type->record_key] = spec.section->record();
+    else j.update(spec.section->record());
   }
   j["plane_strain"] = spec.plane_strain;
-  if (spec.type == "generic") j["stop_time_s"] = spec.stop_time;
   return j.dump(1);
 }
 

@@ -83,24 +83,4 @@ class StateReader {
   std::size_t k_ = 0;
 };
 
-// The "generic" scene: walls move by their stages, the run ends at stop time.
-class GenericScene final : public SceneController {
- public:
-  explicit GenericScene(double stop_time) : stop_(stop_time) {}
-  std::vector<std::string> columns() const override;
-  void start(System&) override {}
-  void row(const System& s, std::vector<double>& out) const override;
-  bool after_step(System& s) override { return s.time >= stop_ * (1 - 1e-12); }
-  double progress(const System& s) const override { return s.time / stop_; }
-  std::string phase() const override { return "run"; }
-  double expected_duration() const override { return stop_; }
-  double expected_impact_speed(const System& s) const override;
-  void summary(const System& s, std::map<std::string, double>& values, std::ostream& out) const override;
-  void save_state(std::vector<double>&) const override {}  // nothing beyond the System
-  void load_state(const std::vector<double>&) override {}
-
- private:
-  double stop_;
-};
-
 }  // namespace gp

@@ -11,6 +11,7 @@
 #include "core/io/JsonInclude.hpp"
 #include "core/io/JsonReader.hpp"
 #include "core/run/SceneSpec.hpp"
+#include "core/run/SectionReading.hpp"
 #include "models/BondLaws.hpp"
 #include "models/ContactLaw.hpp"
 #include "models/SwellingBed.hpp"
@@ -42,12 +43,6 @@ int material_index(const std::vector<Material>& mats, const std::string& name, J
   return 0;
 }
 
-std::string num(double v) {
-  std::ostringstream o;
-  o << std::setprecision(6) << v;
-  return o.str();
-}
-
 void read_moisture(JsonObject& root, SceneSpec& s) {
   auto mo = root.object("moisture");
   if (!mo) return;
@@ -73,7 +68,7 @@ MoistureLaw read_law(JsonObject& o) {
   auto range = [&](double lo, double hi) {
     if (!o.has("range_percent")) return std::pair{lo, hi};
     const auto r = o.numbers("range_percent", 2);
-    if (!(r[1] > r[0])) o.diag().error(o.path() + "/range_percent", "found [" + num(r[0]) + ", " + num(r[1]) + "]; allowed: [lo, hi] with hi > lo");
+    if (!(r[1] > r[0])) o.diag().error(o.path() + "/range_percent", "found [" + format_number(r[0]) + ", " + format_number(r[1]) + "]; allowed: [lo, hi] with hi > lo");
     return std::pair{r[0], r[1]};
   };
   if (kind == "constant") {
@@ -125,8 +120,8 @@ double parameter(JsonObject& o, const std::string& key, double lo, double hi, st
   if (o.diag().errors.size() > errors_before) return fallback;  // the law itself is malformed
   const double vmin = law.min_value(), vmax = law.max_value();
   if (vmin < lo || (lo_open && vmin <= lo) || vmax > hi) {
-    o.diag().error(path, "the law's values run from " + num(vmin) + " to " + num(vmax) + "; allowed: " + (lo_open ? "> " : ">= ") +
-                             num(lo) + (std::isfinite(hi) ? " and <= " + num(hi) : "") + (unit.empty() ? "" : " [" + unit + "]"));
+    o.diag().error(path, "the law's values run from " + format_number(vmin) + " to " + format_number(vmax) + "; allowed: " + (lo_open ? "> " : ">= ") +
+                             format_number(lo) + (std::isfinite(hi) ? " and <= " + format_number(hi) : "") + (unit.empty() ? "" : " [" + unit + "]"));
     return fallback;
   }
   if (!s.moisture) {
@@ -142,7 +137,7 @@ double parameter(JsonObject& o, const std::string& key, double lo, double hi, st
     return fallback;
   }
   s.moisture_parameters.push_back({target, a, b, law, path});
-  s.moisture_record.push_back(path + " = " + num(v) + " (w = " + num(w) + " %)");
+  s.moisture_record.push_back(path + " = " + format_number(v) + " (w = " + format_number(w) + " %)");
   return v;
 }
 
@@ -166,8 +161,8 @@ void read_materials(JsonObject& root, SceneSpec& s) {
         const double w = s.moisture->law_percent(s.moisture->X);
         try {
           const SwollenGrain g = swell(mat.density, s.moisture->X, w, coefficient, water_density, halving, drop);
-          s.moisture_record.push_back(m.path() + "/swelling: radius x " + num(g.radius_factor) + ", density " + num(mat.density) +
-                                      " -> " + num(g.density) + " kg/m^3, moduli x " + num(g.modulus_factor) + " (w = " + num(w) + " %)");
+          s.moisture_record.push_back(m.path() + "/swelling: radius x " + format_number(g.radius_factor) + ", density " + format_number(mat.density) +
+                                      " -> " + format_number(g.density) + " kg/m^3, moduli x " + format_number(g.modulus_factor) + " (w = " + format_number(w) + " %)");
           mat.density = g.density;
           mat.young *= g.modulus_factor;
           s.swollen[s.materials.size()] = g;
@@ -207,7 +202,7 @@ void read_interactions(JsonObject& root, SceneSpec& s) {
         const double k = 2 / (1 / fa + 1 / fb);
         ia.kn *= k;
         ia.ks *= k;
-        s.moisture_record.push_back(o.path() + ": kn, ks x " + num(k) + " (swelling)");
+        s.moisture_record.push_back(o.path() + ": kn, ks x " + format_number(k) + " (swelling)");
       }
     }
     o.finish();
@@ -727,185 +722,11 @@ void read_bonds(JsonObject& root, SceneSpec& s) {
   b->finish();
 }
 
-std::vector<std::string> wall_names(const SceneSpec& s) {
-  std::vector<std::string> names;
-  for (const auto& w : s.walls) names.push_back(w.name);
-  return names;
-}
 
-// "settle": {"max_time_s", "min_time_s", "speed_m_s"[, "gravity_factor"][, "friction", "rolling_friction"]},
-// shared by the scene types that let grains settle before their test (the friction keys only where
-// the scene type switches them, SettleFriction).
-void read_settle(JsonObject& o, SettleSpec& st, bool with_gravity_factor, bool with_friction = false) {
-  auto so = o.object("settle");
-  if (!so) return;
-  st.max_time = so->number("max_time_s", 0, kInf, st.max_time, false, "s");
-  st.min_time = so->number("min_time_s", 0, st.max_time, std::min(st.min_time, st.max_time), false, "s");
-  st.speed = so->number("speed_m_s", 0, kInf, st.speed, true, "m/s");
-  if (with_gravity_factor) st.gravity_factor = so->number("gravity_factor", 0, 1e7, 1.0, true);
-  if (with_friction && so->has("friction")) st.friction = so->number("friction", 0, 100, std::nullopt, false);
-  if (with_friction && so->has("rolling_friction"))
-    st.rolling_friction = so->number("rolling_friction", 0, 100, std::nullopt, false);
-  so->finish();
-}
 
-CrushSpec read_crush(JsonObject& o, const SceneSpec& s) {
-  CrushSpec c;
-  const std::vector<std::string> names = wall_names(s);
-  c.bottom = o.string("bottom_wall", names);
-  c.top = o.string("top_wall", names);
-  c.plate_speed = o.number("plate_speed_m_s", 0, 1e3, std::nullopt, true, "m/s");
-  c.max_displacement = o.number("max_displacement_m", 0, 10, std::nullopt, true, "m");
-  o.finish();
-  for (const auto& w : s.walls)
-    if ((w.name == c.top || w.name == c.bottom) && w.type != Wall::Type::Plane && w.type != Wall::Type::Disc)
-      o.diag().error(o.path(), "the plates must be \"plane\" or \"disc\" walls");
-  return c;
-}
 
-ConfinedCompressionSpec read_confined(JsonObject& o, const SceneSpec& s) {
-  ConfinedCompressionSpec c;
-  c.box = o.string("box_wall");
-  int planes = 0;
-  for (const auto& w : s.walls)
-    if (w.name.rfind(c.box + "/", 0) == 0 && w.name.size() == c.box.size() + 3) ++planes;
-  if (planes != 6) o.diag().error(o.path() + "/box_wall", "\"" + c.box + "\" is not a wall of type \"box\"");
-  for (const auto& w : s.walls)
-    if (w.name == c.box + "/z+" && !w.motion.stages.empty())
-      o.diag().error(o.path() + "/box_wall", "the lid's motion is set by the scene: remove the box's \"motion\"");
-  read_settle(o, c.settle, false, true);
-  c.lid_speed = o.number("lid_speed_m_s", 0, 1e3, std::nullopt, true, "m/s");
-  c.reference_pressure = o.number("reference_pressure_Pa", 0, kInf, c.reference_pressure, true, "Pa");
-  c.unload = o.boolean("unload", true);
-  c.lateral_axis = o.string("lateral_axis", {"x", "y"}, "x") == "x" ? 0 : 1;
-  if (o.has("report_pressures_Pa")) c.report_pressures = o.number_array("report_pressures_Pa", 1);
-  for (std::size_t k = 0; k < c.report_pressures.size(); ++k)
-    if (!(c.report_pressures[k] > 0 && c.report_pressures[k] <= c.reference_pressure))
-      o.diag().error(o.path() + "/report_pressures_Pa/" + std::to_string(k),
-                     "found " + num(c.report_pressures[k]) + "; allowed: > 0 and at most the reference pressure");
-  c.window_fraction = o.number("fit_window_fraction", 0, 0.5, c.window_fraction, true);
-  o.finish();
-  return c;
-}
 
-SiloDischargeSpec read_silo(JsonObject& o, const SceneSpec& s) {
-  SiloDischargeSpec c;
-  c.plug = o.string("orifice_plug", wall_names(s));
-  read_settle(o, c.settle, true);
-  c.outlet = o.vec3("outlet_m");
-  c.orifice = o.number("orifice_m", 0, kInf, std::nullopt, true, "m");
-  c.removal_depth = o.number("removal_depth_m", 0, kInf, 0.0, false, "m");
-  c.max_time = o.number("max_time_s", 0, kInf, c.max_time, true, "s");
-  c.stop_fraction = o.number("stop_fraction", 0, 1, c.stop_fraction, true);
-  c.no_flow_time = o.number("no_flow_time_s", 0, kInf, c.no_flow_time, true, "s");
-  c.flow_pattern_height = o.number("flow_pattern_height_m", 0, kInf, -1.0, false, "m");
-  c.band_width = o.number("band_width_m", 0, kInf, 0.0, false, "m");
-  c.slot_length = o.number("slot_length_m", 0, kInf, 0.0, false, "m");
-  o.finish();
-  return c;
-}
 
-DirectShearSpec read_direct_shear(JsonObject& o, const SceneSpec& s) {
-  DirectShearSpec c;
-  c.cell = o.string("cell_wall");
-  bool found = false;
-  for (const auto& cell : s.shear_cells)
-    if (cell.name == c.cell) {
-      found = true;
-      c.box = cell.box;
-      c.cell_length = cell.length;
-      c.cell_area = cell.area;
-    }
-  if (!found && !c.cell.empty()) o.diag().error(o.path() + "/cell_wall", "\"" + c.cell + "\" is not a wall of type \"shear_cell\"");
-  read_settle(o, c.settle, true);
-  c.normal_stress = o.number("normal_stress_Pa", 0, kInf, std::nullopt, true, "Pa");
-  c.consolidation_stress = o.number("consolidation_stress_Pa", 0, kInf, c.normal_stress, true, "Pa");
-  if (auto sv = o.object("servo")) {
-    c.servo_speed = sv->number("max_speed_m_s", 0, 1e3, c.servo_speed, true, "m/s");
-    c.servo_integral_time = sv->has("integral_time_s") ? sv->number("integral_time_s", 0, kInf, 0.0, false, "s") : -1.0;
-    c.servo_tolerance = sv->number("tolerance", 0, 0.5, c.servo_tolerance, true);
-    c.servo_gain = sv->number("gain", 0, 1, c.servo_gain, false);
-    c.hold_time = sv->number("hold_s", 0, kInf, c.hold_time, false, "s");
-    c.max_hold_time = sv->number("max_wait_s", c.hold_time, kInf, std::max(c.max_hold_time, c.hold_time), true, "s");
-    sv->finish();
-  }
-  c.shear_speed = o.number("shear_speed_m_s", 0, 1e3, std::nullopt, true, "m/s");
-  c.preshear_displacement = o.number("preshear_displacement_m", 0, kInf, 0.0, false, "m");
-  c.reading_fraction = o.number("reading_displacement_fraction", 0, 1, c.reading_fraction, true);
-  c.max_displacement_fraction = o.number("max_displacement_fraction", c.reading_fraction, 1, std::max(c.max_displacement_fraction, 1.2 * c.reading_fraction), true);
-  c.reading_window_fraction = o.number("reading_window_fraction", 0, c.reading_fraction, std::min(c.reading_window_fraction, 0.5 * c.reading_fraction), true);
-  if (c.reading_fraction + c.reading_window_fraction > c.max_displacement_fraction)
-    o.diag().error(o.path() + "/max_displacement_fraction", "found " + num(c.max_displacement_fraction) +
-                       "; allowed: at least the reading displacement plus its window (" + num(c.reading_fraction + c.reading_window_fraction) + ")");
-  o.finish();
-  return c;
-}
-
-DiePressingSpec read_die_pressing(JsonObject& o, const SceneSpec& s) {
-  DiePressingSpec d;
-  const std::vector<std::string> names = wall_names(s);
-  d.die = o.string("die_wall", names);
-  d.punch = o.string("punch_wall", names);
-  d.floor = o.string("floor_wall", names);
-  read_settle(o, d.settle, true);
-  d.punch_speed = o.number("punch_speed_m_s", 0, 1e3, std::nullopt, true, "m/s");
-  d.target_strain = o.number("target_strain", 0, 0.95, 0.0, false);
-  d.target_stress = o.number("target_stress_Pa", 0, kInf, 0.0, false, "Pa");
-  if ((d.target_strain > 0) == (d.target_stress > 0))
-    o.diag().error(o.path(), "give exactly one of \"target_strain\" (0 to 0.95) and \"target_stress_Pa\" (> 0)");
-  d.hold_time = o.number("hold_s", 0, kInf, 0.0, false, "s");
-  d.withdraw = o.boolean("withdraw", true);
-  d.withdraw_speed = o.number("withdraw_speed_m_s", 0, 1e3, d.punch_speed, true, "m/s");
-  d.withdraw_distance = o.number("withdraw_m", 0, kInf, 0.0, false, "m");
-  d.relax_time = o.number("relax_s", 0, kInf, 0.0, false, "s");
-  if (d.relax_time > 0 && !d.withdraw) o.diag().error(o.path() + "/relax_s", "the compact relaxes after the withdrawal: set \"withdraw\": true");
-  if (auto pw = o.object("pore_water")) {
-    d.pore_water = pw->string("model", {"undrained", "none"}, "undrained") == "undrained";
-    d.water_bulk_modulus = pw->number("bulk_modulus_Pa", 1e6, 1e12, d.water_bulk_modulus, true, "Pa");
-    d.water_density = pw->number("water_density_kg_m3", 1, 1e5, d.water_density, true, "kg/m^3");
-    pw->finish();
-  }
-  if (auto e = o.object("experiment")) {
-    // The measured compaction laws, usually {"$include": ".../porcelain_paper.json#/compaction_laws"}.
-    CompactionReference ref;
-    (void)e->string("law", {"y = a exp(b w)"}, "y = a exp(b w)");
-    (void)e->string("moisture", {"w, wt.% wet basis"}, "w, wt.% wet basis");
-    ref.pressure = e->number("pressure_Pa", 0, kInf, std::nullopt, true, "Pa");
-    const auto law = [&](const char* key, const char* unit, double& a, double& b) {
-      if (auto l = e->object(key, true)) {
-        (void)l->string("unit", {unit});
-        a = l->number("a", 0, kInf, std::nullopt, true);
-        b = l->number("b", -kInf, kInf, std::nullopt, false);
-        (void)l->number("r2", 0, 1, 0.0, false);
-        l->finish();
-      }
-    };
-    law("green_density", "g/cm3", ref.density_a, ref.density_b);
-    law("porosity", "%", ref.porosity_a, ref.porosity_b);
-    e->finish();
-    if (!s.moisture) e->diag().error(e->path(), "the experiment's laws are read at the scene's moisture: give /moisture");
-    else ref.w_wet_percent = 100 * dry_to_wet(s.moisture->X);
-    d.experiment = ref;
-  }
-  if (auto r = o.object("report")) {
-    if (r->has("strains")) d.report_strains = r->number_array("strains", 1);
-    for (std::size_t k = 0; k < d.report_strains.size(); ++k)
-      if (!(d.report_strains[k] > 0 && d.report_strains[k] < 1))
-        r->diag().error(r->path() + "/strains/" + std::to_string(k), "found " + num(d.report_strains[k]) + "; allowed: a strain > 0 and < 1");
-    d.report_stress = r->number("stress_Pa", 0, kInf, d.report_stress, true, "Pa");
-    r->finish();
-  }
-  o.finish();
-  for (const auto& w : s.walls) {
-    if (w.name == d.punch && w.type != Wall::Type::Disc && w.type != Wall::Type::Plane)
-      o.diag().error(o.path() + "/punch_wall", "the punch must be a \"disc\" or \"plane\" wall");
-    if (w.name == d.punch && !w.motion.stages.empty())
-      o.diag().error(o.path() + "/punch_wall", "the punch's motion is set by the scene: remove its \"motion\"");
-    if (w.name == d.die && w.type != Wall::Type::Cylinder)
-      o.diag().error(o.path() + "/die_wall", "the die must be a \"cylinder\" wall");
-  }
-  return d;
-}
 
 // "accuracy": the cheapest measured setting within the budget sets the knobs the scene leaves out;
 // a knob the scene sets itself wins (the pick is then made among the settings that have it).
@@ -923,7 +744,9 @@ void read_accuracy(JsonObject& a, SceneSpec& s, const AccuracyFixed& fixed, bool
   a.finish();
   if (!a.has("stress_rel_error") && !a.has("density_rel_error"))
     d.error(a.path(), "give \"stress_rel_error\" and/or \"density_rel_error\"; allowed: relative errors, numbers > 0 and <= 1");
-  if (!s.die_pressing) d.error(a.path(), "the accuracy rules were measured on die pressing; allowed only with \"scene\": \"die_pressing\"");
+  const double loading_speed = s.section ? s.section->accuracy_loading_speed() : 0.0;
+  if (!(loading_speed > 0))
+    d.error(a.path(), "the accuracy rules were measured on die pressing; allowed only with \"scene\": \"die_pressing\"");
   if (!d.errors.empty()) return;
   AccuracyRules rules;
   try {
@@ -935,7 +758,7 @@ void read_accuracy(JsonObject& a, SceneSpec& s, const AccuracyFixed& fixed, bool
   }
   SceneSpec::AccuracyChoice c;
   try {
-    c.pick = pick_accuracy_setting(rules, b, s.die_pressing->punch_speed, fixed);
+    c.pick = pick_accuracy_setting(rules, b, loading_speed, fixed);
   } catch (const AccuracyError& e) {
     return d.error(a.path() + (e.field.empty() ? "" : "/" + e.field), e.what());
   }
@@ -950,14 +773,14 @@ void read_accuracy(JsonObject& a, SceneSpec& s, const AccuracyFixed& fixed, bool
   c.also_hi = rules.also_hi;
   const AccuracySetting& p = c.pick.setting;
   auto knob = [&](const char* name, bool is_explicit, double scene_value, double picked, double& target) {
-    if (is_explicit) return c.explicit_.push_back(std::string(name) + " = " + num(scene_value));
+    if (is_explicit) return c.explicit_.push_back(std::string(name) + " = " + format_number(scene_value));
     target = picked;
-    c.applied.push_back(std::string(name) + " = " + num(picked));
+    c.applied.push_back(std::string(name) + " = " + format_number(picked));
   };
   knob("/mass_scaling/factor", bool(fixed.mass_scaling_factor), s.mass_scale, p.mass_scaling_factor, s.mass_scale);
-  if (explicit_dt_s) c.explicit_.push_back("/time_step/dt_s = " + num(s.dt) + " (not a fraction of the limit: not in the table)");
+  if (explicit_dt_s) c.explicit_.push_back("/time_step/dt_s = " + format_number(s.dt) + " (not a fraction of the limit: not in the table)");
   else knob("/time_step/fraction_of_critical", bool(fixed.fraction_of_critical), s.dt_fraction, p.fraction_of_critical, s.dt_fraction);
-  if (explicit_skin_m) c.explicit_.push_back("/neighbor/skin_m = " + num(s.skin) + " (absolute: not in the table)");
+  if (explicit_skin_m) c.explicit_.push_back("/neighbor/skin_m = " + format_number(s.skin) + " (absolute: not in the table)");
   else knob("/neighbor/skin_fraction_of_diameter", bool(fixed.skin_fraction_of_diameter), s.skin_fraction,
             p.skin_fraction_of_diameter, s.skin_fraction);
   s.accuracy = std::move(c);
@@ -965,7 +788,7 @@ void read_accuracy(JsonObject& a, SceneSpec& s, const AccuracyFixed& fixed, bool
 
 }  // namespace
 
-SceneSpec read_scene_text(const std::string& text, const std::string& name) {
+SceneSpec read_scene_text(const std::string& text, const std::string& name, SceneTypes types) {
   Diagnostics d;
   d.file = name;
   json j = parse_json_text(text, d);
@@ -983,7 +806,10 @@ SceneSpec read_scene_text(const std::string& text, const std::string& name) {
   }
   JsonObject root(&j, "", &d);
   d.throw_if_any();
-  s.type = root.string("scene", {"die_pressing", "crush", "confined_compression", "direct_shear", "silo_discharge", "generic"});
+  if (types.empty()) throw std::logic_error("read_scene_text: no scene types given (pass scene_types(), scenes/SceneTypes.hpp)");
+  std::vector<std::string> type_names;
+  for (const SceneType& t : types) type_names.push_back(t.name);
+  s.type = root.string("scene", type_names);
   s.description = root.string("description", {}, "");
   read_moisture(root, s);
   read_materials(root, s);
@@ -1064,33 +890,16 @@ SceneSpec read_scene_text(const std::string& text, const std::string& name) {
     s.extra_series.wall_forces = out->boolean("wall_forces", false);
     for (double id : out->has("track_particles") ? out->number_array("track_particles", 1) : std::vector<double>{}) {
       if (id != std::floor(id) || id < 0 || id > 2e9)
-        out->diag().error(out->path() + "/track_particles", "found " + num(id) + ", allowed: particle ids (whole numbers >= 0)");
+        out->diag().error(out->path() + "/track_particles", "found " + format_number(id) + ", allowed: particle ids (whole numbers >= 0)");
       else
         s.extra_series.tracked.push_back(long(id));
     }
     out->finish();
   }
-  if (s.type == "generic") {
-    if (auto st = root.object("stop", true)) {
-      s.stop_time = st->number("time_s", 0, kInf, std::nullopt, true, "s");
-      st->finish();
-    }
-  }
-  if (s.type == "crush") {
-    if (auto c = root.object("crush", true)) s.crush = read_crush(*c, s);
-  }
-  if (s.type == "confined_compression") {
-    if (auto c = root.object("confined_compression", true)) s.confined = read_confined(*c, s);
-  }
-  if (s.type == "direct_shear") {
-    if (auto c = root.object("direct_shear", true)) s.direct_shear = read_direct_shear(*c, s);
-  }
-  if (s.type == "silo_discharge") {
-    if (auto c = root.object("silo_discharge", true)) s.silo = read_silo(*c, s);
-  }
-  if (s.type == "die_pressing") {
-    if (auto dp = root.object("die_pressing", true)) s.die_pressing = read_die_pressing(*dp, s);
-  }
+  // The scene type's own section, by its registry row's reader.
+  s.scene_type = find_scene_type(types, s.type);
+  if (const SceneType* t = s.scene_type; t && t->section && t->read)
+    if (auto o = root.object(t->section, true)) s.section = t->read(*o, s);
   if (auto acc = root.object("accuracy"))
     if (d.errors.empty()) read_accuracy(*acc, s, fixed, explicit_dt_s, explicit_skin_m);
   for (const GranuleSpec* g : generated_granules(s))
@@ -1101,12 +910,10 @@ SceneSpec read_scene_text(const std::string& text, const std::string& name) {
   if (s.granule_bed) {
     // The bed is placed in the die above the floor: by default the pressing scene's.
     GranuleBedSpec& bed = *s.granule_bed;
-    if (bed.die.empty() && s.die_pressing) bed.die = s.die_pressing->die;
-    if (bed.floor.empty() && s.die_pressing) bed.floor = s.die_pressing->floor;
-    if (s.die_pressing) s.die_pressing->park_punch_above_bed = true;
+    // (A scene type that fills a die, die pressing, has already named its walls here.)
     auto check = [&](const std::string& name, const char* key, bool cylinder) {
       const std::string path = "/particles/granule_bed/" + std::string(key);
-      if (name.empty()) return d.error(path, "name the wall (required outside a die_pressing scene)");
+      if (name.empty()) return d.error(path, "name the wall (required where the scene type does not name it: outside die_pressing)");
       for (const auto& w : s.walls)
         if (w.name == name) {
           if (cylinder && w.type != Wall::Type::Cylinder) d.error(path, "\"" + name + "\" must be a \"cylinder\" wall");
@@ -1129,12 +936,12 @@ SceneSpec read_scene_text(const std::string& text, const std::string& name) {
   return s;
 }
 
-SceneSpec read_scene(const std::string& path) {
+SceneSpec read_scene(const std::string& path, SceneTypes types) {
   std::ifstream in(path);
   if (!in) throw SceneError(path + ": cannot open the scene file\n");
   std::stringstream ss;
   ss << in.rdbuf();
-  return read_scene_text(ss.str(), path);
+  return read_scene_text(ss.str(), path, types);
 }
 
 }  // namespace gp

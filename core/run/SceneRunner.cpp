@@ -75,30 +75,6 @@ struct GoodState {
 
 }  // namespace
 
-std::vector<std::string> GenericScene::columns() const { return {"time_s", "kinetic_energy_J", "contacts"}; }
-void GenericScene::row(const System& s, std::vector<double>& out) const {
-  out = {s.time, kinetic_energy(s), double(s.contacts_pp)};
-}
-double GenericScene::expected_impact_speed(const System& s) const {
-  double v = 0;
-  for (const auto& x : s.p.v) v = std::max(v, 2 * norm(x));
-  for (const auto& w : s.walls)
-    for (const auto& st : w.motion.stages) v = std::max({v, norm(st.velocity), st.speed});
-  return std::max(v, 0.01);
-}
-void GenericScene::summary(const System& s, std::map<std::string, double>& values, std::ostream& out) const {
-  values["final_time_s"] = s.time;
-  values["kinetic_energy_J"] = kinetic_energy(s);
-  out << "  final time " << s.time << " s, kinetic energy " << kinetic_energy(s) << " J\n";
-  if (s.bonds.size() > 0) {
-    long broken = 0;
-    for (unsigned char b : s.bonds.broken) broken += b;
-    values["bonds"] = double(s.bonds.size());
-    values["bonds_broken"] = double(broken);
-    out << "  bonds " << s.bonds.size() << ", of which " << broken << " broken\n";
-  }
-}
-
 CostModel estimated_cost(int threads) {
   // Measured with `granupress bench` on the 2-core development machine (see tests/benchmarks/README.md):
   // 8e6 particle-steps/s and 1.2e7 bond-updates/s on one thread; two threads 1.6 and 1.9 times that.
@@ -826,7 +802,7 @@ RunOutcome run_scene(const SceneSpec& spec, BuiltScene& b, const RunOptions& opt
   return outcome;
 }
 
-RunOutcome resume_run(const std::string& dir, RunOptions opt, int threads, MakeController make_controller, std::ostream& log) {
+RunOutcome resume_run(const std::string& dir, RunOptions opt, int threads, SceneTypes types, std::ostream& log) {
   const Checkpoint ck = read_checkpoint(dir + "/checkpoint.h5");
   if (ck.git_commit != kGitCommit)
     log << "note: the checkpoint was written by granupress " << ck.version << " (" << ck.git_commit << "), this is " << kVersion
@@ -835,13 +811,13 @@ RunOutcome resume_run(const std::string& dir, RunOptions opt, int threads, MakeC
   if (threads > 0 && threads != ck.threads)
     log << "note: resuming on " << threads << " threads, the run had " << ck.threads
         << ": the results differ from an uninterrupted run by round-off (the order of additions)\n";
-  SceneSpec spec = read_scene_text(ck.scene_text, ck.scene_file);
+  SceneSpec spec = read_scene_text(ck.scene_text, ck.scene_file, types);
   if (opt.max_overlap >= 0) {
     log << "note: monitor overlap limit " << opt.max_overlap << " (--max-overlap) instead of the scene's " << spec.max_overlap_fraction
         << "\n";
     spec.max_overlap_fraction = opt.max_overlap;
   }
-  BuiltScene b = build_scene(spec, make_controller(spec));
+  BuiltScene b = build_scene(spec, spec.scene_type->make(spec));
   restore_state(dir + "/checkpoint.h5", b.sys);
   b.controller->load_state(ck.controller);
   b.controller->resumed(b.sys);

@@ -71,9 +71,9 @@ RunOutcome run_scene(const SceneSpec& spec, BuiltScene& b, const RunOptions& opt
 
 // Continues the run whose checkpoint is DIR/checkpoint.h5, writing into DIR. threads <= 0: the
 // checkpoint's thread count (bit-for-bit continuation); checkpoint_every_s < 0: the checkpoint's.
-// make_controller: the scene types' factory (scenes/SceneTypes.hpp).
-using MakeController = std::unique_ptr<SceneController> (*)(const SceneSpec&);
-RunOutcome resume_run(const std::string& dir, RunOptions opt, int threads, MakeController make_controller, std::ostream& log);
+// types: the scene types' registry (scenes/SceneTypes.hpp: scene_types()), which reads the
+// checkpoint's scene and makes its controller.
+RunOutcome resume_run(const std::string& dir, RunOptions opt, int threads, SceneTypes types, std::ostream& log);
 
 
 }  // namespace gp

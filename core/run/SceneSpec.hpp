@@ -1,12 +1,15 @@
 // SceneSpec: everything a scene file says, after validation, in SI units. Plain data.
 #pragma once
 #include <cstdint>
+#include <memory>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "core/run/ExtraSeries.hpp"
 #include "core/run/AccuracyRules.hpp"
+#include "core/run/SceneType.hpp"
 #include "core/engine/Wall.hpp"
 #include "core/engine/Clumps.hpp"
 #include "generators/BondGenerator.hpp"
@@ -34,77 +37,9 @@ struct SettleSpec {
   std::optional<double> friction, rolling_friction;
 };
 
-// The experiment a die-pressing scene models: its measured laws y = a exp(b w) (w in wt.%, wet
-// basis) for the green density and the porosity at a pressure (the porcelain paper's Table 3, in
-// data/porcelain/), printed beside the run's own results.
-struct CompactionReference {
-  double pressure = 0;                  // [Pa]
-  double density_a = 0, density_b = 0;  // wet green density [g/cm^3]
-  double porosity_a = 0, porosity_b = 0;  // porosity [%]
-  double w_wet_percent = 0;             // the scene's moisture, wet basis [wt.%]
-};
 
-struct DiePressingSpec {
-  std::string die, punch, floor;  // wall names
-  SettleSpec settle;
-  double punch_speed = 0.1;       // [m/s]
-  double target_strain = 0;       // stop pressing at this strain (0: unused)
-  double target_stress = 0;       // or at this punch stress [Pa] (0: unused)
-  double hold_time = 0;           // [s]
-  bool withdraw = true;
-  double withdraw_speed = 0;      // [m/s], default = punch_speed
-  double withdraw_distance = 0;   // lift the punch this far [m] (0: back to where pressing began)
-  double relax_time = 0;          // after the withdrawal, the compact relaxes this long before it is measured [s]
-  std::vector<double> report_strains{0.15, 0.35, 0.60};  // summary: stress at these strains
-  double report_stress = 25e6;    // summary: density, porosity and strain when the stress first reaches this [Pa]
-  bool park_punch_above_bed = false;  // generated bed: lift the punch above it at the start
-  // Undrained pore water (models/PoreWater.hpp): once the air is gone the water carries load and the
-  // punch stress is the grains' plus the pore pressure. Off: the grains alone, however full the pores.
-  bool pore_water = true;
-  double water_bulk_modulus = 2.2e9;  // [Pa]
-  double water_density = 1000;        // [kg/m^3]
-  std::optional<CompactionReference> experiment;
-};
 
-// Confined uniaxial compression in a rectangular box (the rapeseed paper): grains settle, the lid
-// (the box's top plane) moves down at constant speed until its pressure reaches the reference, then
-// moves back up. Lateral pressure is read on the box's faces normal to `lateral_axis`.
-struct ConfinedCompressionSpec {
-  std::string box;                 // name of a "box" wall: its planes box/x-, ..., box/z+ (the lid)
-  SettleSpec settle;                // (no gravity factor)
-  double lid_speed = 0.05;         // [m/s]
-  double reference_pressure = 1e5; // [Pa]
-  bool unload = true;
-  int lateral_axis = 0;            // 0: the x faces (the large faces of the paper's thin box), 1: y
-  std::vector<double> report_pressures{25e3, 50e3, 75e3, 100e3};  // summary: E and k at these [Pa]
-  double window_fraction = 0.1;    // local fits over +- this x the reference pressure
-};
 
-// Jenike direct shear (wheat: Sarnavi et al. 2013; biomass: Przywara et al. 2024) in a "shear_cell" wall: the grains settle,
-// the lid is lowered onto them and holds the consolidation stress by servo control, the upper ring
-// and the lid are optionally pre-sheared at that stress, the lid then holds the shear test's normal
-// stress, and the upper ring and lid move sideways at constant speed. One normal stress per run; a
-// sweep over normal_stress_Pa gives the yield locus (granupress fit-law --law yield_locus).
-struct DirectShearSpec {
-  std::string cell;                  // name of a "shear_cell" wall
-  bool box = false;                  // the cell is a box (its walls are plates), not a cylinder
-  double cell_length = 0;            // the cell's diameter, or a box's length along the shear [m]
-  double cell_area = 0;              // its cross-section, pi D^2 / 4 or length x depth [m^2]
-  SettleSpec settle;
-  double normal_stress = 0;          // during the shear test [Pa]
-  double consolidation_stress = 0;   // while consolidating and pre-shearing [Pa] (default: normal_stress)
-  double servo_speed = 0.01;         // the lid's largest servo speed [m/s]
-  double servo_integral_time = -1;   // the servo's integral time [s] (< 0: 5 % of the shear test's duration)
-  double servo_tolerance = 0.02;     // the lid stress is held when within this fraction of the target
-  double servo_gain = 0.1;           // fraction of the force error the lid's contact springs remove per step (0: fixed speed scale)
-  double hold_time = 0.01;           // ... for this long [s] (consolidation, and the change of stress)
-  double max_hold_time = 0.5;        // longest wait for the servo to hold [s]
-  double shear_speed = 0.01;         // [m/s]
-  double preshear_displacement = 0;  // pre-shear travel [m] (0: no pre-shear)
-  double reading_fraction = 0.05;    // read the shear force at displacement = this x the cell length (diameter)
-  double max_displacement_fraction = 0.06;  // shear until this x the cell length
-  double reading_window_fraction = 0.005;   // the reading averages over +- this x the length
-};
 
 // One granule: generated (packing + bonds) or loaded from a template, placed at `center`.
 struct GranuleSource {
@@ -127,11 +62,6 @@ struct GranuleBedSpec {
   double fill_mass = 0;          // > 0: as many granules as make this mass (solid and water) [kg]; counts are then shares
 };
 
-struct CrushSpec {
-  std::string bottom, top;     // plate wall names
-  double plate_speed = 0.1;    // top plate speed [m/s]
-  double max_displacement = 0; // stop when the top plate has moved this far [m]
-};
 
 // The scene's moisture content. Inside: dry basis X (kg water / kg dry solid). Laws are indexed by
 // w in percent on the basis the scene declares (`basis`), as the source tables are.
@@ -156,24 +86,12 @@ struct MoistureParameter {
   std::string path;   // JSON path, for messages and the record
 };
 
-struct SiloDischargeSpec {
-  std::string plug;                 // the wall that closes the orifice until the silo has settled
-  SettleSpec settle;
-  Vec3 outlet;                      // centre of the orifice (its z: the outlet plane) [m]
-  double orifice = 0;               // diameter (3D) or slot width (plane strain) [m]
-  double removal_depth = 0;         // grains this far below the outlet leave the run [m] (0: 3 largest diameters)
-  double max_time = 10;             // of discharge [s]
-  double stop_fraction = 0.99;      // stop when this fraction of the grains has left
-  double no_flow_time = 0.5;        // or when none has left for this long [s]
-  double flow_pattern_height = -1;  // band height above the outlet [m] (< 0: half the settled fill)
-  double band_width = 0;            // of the band and of the wall and centre strips [m] (0: 2 largest diameters)
-  double slot_length = 0;           // plane strain: the slot's length for Beverloo's rate per length [m] (0: a diameter)
-};
 
 struct SceneSpec {
   std::string file;        // where it came from
   std::string text;        // the scene file as given, or with its $includes resolved (provenance, checkpoints)
-  std::string type;        // "die_pressing" or "generic"
+  std::string type;        // the "scene" value: a registry row's name (scenes/SceneTypes.cpp)
+  const SceneType* scene_type = nullptr;  // that row (the registry outlives every spec)
   std::string description;
   std::vector<Material> materials;
   InteractionTable interactions;
@@ -249,8 +167,6 @@ struct SceneSpec {
   };
   std::optional<AccuracyChoice> accuracy;
 
-  double stop_time = 0;    // generic scenes: simulated time [s]
-
   double max_overlap_fraction = 0.25;  // monitor: overlap / smaller radius
   long monitor_every = 50;              // steps
 
@@ -259,15 +175,20 @@ struct SceneSpec {
   double progress_interval = 2.0;  // wall-clock seconds between progress lines
   ExtraSeries extra_series;        // output.wall_forces, output.track_particles
 
-  std::optional<DiePressingSpec> die_pressing;
-  std::optional<CrushSpec> crush;
-  std::optional<ConfinedCompressionSpec> confined;
-  std::optional<DirectShearSpec> direct_shear;
-  std::optional<SiloDischargeSpec> silo;
+  // The scene type's own section ("die_pressing": {...}), read by its registry row's reader
+  // (scenes/SceneTypes.cpp); null for a type without one ("generic").
+  std::shared_ptr<const SceneSection> section;
+  template <class T>
+  const T& section_as() const {
+    const T* t = dynamic_cast<const T*>(section.get());
+    if (!t) throw std::logic_error("scene \"" + type + "\": its section is not of the type its controller expects");
+    return *t;
+  }
 };
 
-// Reads and validates a scene file. Throws SceneError listing every problem.
-SceneSpec read_scene(const std::string& path);
-SceneSpec read_scene_text(const std::string& text, const std::string& name);
+// Reads and validates a scene file with the scene types of `types` (the registry, scenes/SceneTypes.hpp,
+// which also offers these two with the registry filled in). Throws SceneError listing every problem.
+SceneSpec read_scene(const std::string& path, SceneTypes types);
+SceneSpec read_scene_text(const std::string& text, const std::string& name, SceneTypes types);
 
 }  // namespace gp

@@ -11,6 +11,7 @@
 #include "core/run/AccuracyRules.hpp"
 #include "core/io/JsonReader.hpp"
 #include "core/run/SceneSpec.hpp"
+#include "scenes/SceneTypes.hpp"
 
 using namespace gp;
 

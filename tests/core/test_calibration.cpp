@@ -15,6 +15,7 @@
 #include "core/study/Calibration.hpp"
 #include "core/io/JsonReader.hpp"
 #include "core/run/SceneSpec.hpp"
+#include "scenes/SceneTypes.hpp"
 #include "core/study/Sweep.hpp"
 #include "tests/Skip.hpp"
 

@@ -8,6 +8,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include <hdf5.h>
@@ -50,7 +51,7 @@ RunOutcome resume(const fs::path& dir, long stop_at_step, int threads) {
   opt.stop_at_step = stop_at_step;
   opt.checkpoint_every_s = -1;
   std::ostringstream log;
-  return resume_run(dir.string(), opt, threads, make_scene_controller, log);
+  return resume_run(dir.string(), opt, threads, scene_types(), log);
 }
 
 // Same bits (NaN == NaN), or the largest relative difference when not.
@@ -175,7 +176,7 @@ TEST_CASE("resume --max-overlap: a new monitor limit takes effect and the run go
   tight.checkpoint_every_s = -1;
   tight.max_overlap = 1e-6;
   std::ostringstream log;
-  const RunOutcome s2 = resume_run(dir.string(), tight, 1, make_scene_controller, log);
+  const RunOutcome s2 = resume_run(dir.string(), tight, 1, scene_types(), log);
   CHECK(s2.exit_code == 3);
   CHECK_THAT(s2.diagnosis, Catch::Matchers::Contains("exceeds the limit 1e-06"));
   CHECK_THAT(log.str(), Catch::Matchers::Contains("--max-overlap"));
@@ -184,7 +185,7 @@ TEST_CASE("resume --max-overlap: a new monitor limit takes effect and the run go
   RunOptions loose = tight;
   loose.max_overlap = 0.9;
   std::ostringstream log2;
-  const RunOutcome s3 = resume_run(dir.string(), loose, 1, make_scene_controller, log2);
+  const RunOutcome s3 = resume_run(dir.string(), loose, 1, scene_types(), log2);
   REQUIRE(s3.exit_code == 0);
   const std::string dump = [&] {
     std::ostringstream cmd;
@@ -197,4 +198,35 @@ TEST_CASE("resume --max-overlap: a new monitor limit takes effect and the run go
     return out;
   }();
   CHECK_THAT(dump, Catch::Matchers::Contains("0.9"));
+}
+
+TEST_CASE("Every scene type of the registry has a test that resumes it bit for bit", "[checkpoint][registry]") {
+  // One row per scene type (tests/README.md has the same table): a new row in scenes/SceneTypes.cpp
+  // fails here until its resume test is written and named.
+  struct ResumeTest {
+    const char* file;
+    const char* test_case;
+  };
+  const std::map<std::string, ResumeTest> tests = {
+      {"die_pressing", {"tests/core/test_checkpoint.cpp", "A run stopped and resumed twice gives the uninterrupted run's results bit for bit"}},
+      {"silo_discharge", {"tests/scenes/test_silo_discharge.cpp", "A silo stopped during its discharge and resumed gives the uninterrupted run's results bit for bit"}},
+      {"confined_compression", {"tests/scenes/test_confined_compression.cpp", "resumed bit for bit after loading began"}},
+      {"direct_shear", {"tests/scenes/test_direct_shear.cpp", "a run resumed while shearing matches bit for bit"}},
+      {"crush", {"tests/scenes/test_granule_crush.cpp", "A granule crush stopped half-way and resumed gives the uninterrupted run's series bit for bit"}},
+      {"generic", {"tests/core/test_clumps.cpp", "A clump run stopped and resumed gives the uninterrupted run's results bit for bit"}},
+  };
+  for (const SceneType& t : scene_types()) {
+    INFO("scene type " << t.name);
+    const auto it = tests.find(t.name);
+    REQUIRE(it != tests.end());
+    std::ifstream in(it->second.file);
+    REQUIRE(in);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    // The named test exists there, as a TEST_CASE.
+    const std::string text = ss.str();
+    const std::size_t at = text.find(it->second.test_case);
+    REQUIRE(at != std::string::npos);
+    CHECK(text.rfind("TEST_CASE(\"", at) != std::string::npos);
+  }
 }

@@ -158,7 +158,7 @@ TEST_CASE("A clump run stopped and resumed gives the uninterrupted run's results
   opt.quiet = true;
   opt.checkpoint_every_s = -1;
   std::ostringstream log;
-  const RunOutcome b = resume_run(part, opt, 1, make_scene_controller, log);
+  const RunOutcome b = resume_run(part, opt, 1, scene_types(), log);
   REQUIRE(b.exit_code == 0);
   REQUIRE(b.rows.size() == a.rows.size());
   for (std::size_t r = 0; r < a.rows.size(); ++r)

@@ -16,6 +16,7 @@
 #include "core/io/JsonInclude.hpp"
 #include "core/io/JsonReader.hpp"
 #include "core/run/SceneSpec.hpp"
+#include "scenes/SceneTypes.hpp"
 #include "core/study/Sweep.hpp"
 #include "tests/Skip.hpp"
 

@@ -10,6 +10,7 @@
 #include "core/engine/Integrator.hpp"
 #include "core/io/JsonReader.hpp"
 #include "core/run/SceneSpec.hpp"
+#include "scenes/SceneTypes.hpp"
 #include "core/run/SettleFriction.hpp"
 #include "tests/TestSystems.hpp"
 

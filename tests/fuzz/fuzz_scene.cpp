@@ -9,6 +9,7 @@
 
 #include "core/io/JsonReader.hpp"
 #include "core/run/SceneSpec.hpp"
+#include "scenes/SceneTypes.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);

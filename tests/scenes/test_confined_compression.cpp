@@ -119,5 +119,5 @@ TEST_CASE("Confined compression with a frictionless fill: denser than a friction
   whole.rows = rows;
   whole.summary = smooth_fill;
   test::check_resumes_bit_for_bit(read_scene_text(fill.dump(), "smooth_fill.json"), whole, 1,
-                                  (std::filesystem::temp_directory_path() / "gp_confined_smooth_parts").string(), make_scene_controller);
+                                  (std::filesystem::temp_directory_path() / "gp_confined_smooth_parts").string(), scene_types());
 }

@@ -181,5 +181,5 @@ TEST_CASE("Direct shear in the 2D box (plane strain): frictionless discs shear f
   // Stopped half-way through the shear phase (4) and resumed: the servo's and the shear's state
   // come back from the checkpoint, and the series is the uninterrupted one bit for bit.
   test::check_resumes_bit_for_bit(read_scene_text(box_scene(0.5).dump(), "box_mu5.json"), rough, 4,
-                                  (std::filesystem::temp_directory_path() / "gp_shear_box_parts").string(), make_scene_controller);
+                                  (std::filesystem::temp_directory_path() / "gp_shear_box_parts").string(), scene_types());
 }

@@ -12,6 +12,7 @@
 #include "core/io/JsonInclude.hpp"
 #include "core/io/JsonReader.hpp"
 #include "core/run/SceneSpec.hpp"
+#include "scenes/SceneTypes.hpp"
 #include "tests/fuzz/CsvFuzzInput.hpp"
 
 using namespace gp;

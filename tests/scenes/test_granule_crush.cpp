@@ -32,5 +32,5 @@ TEST_CASE("A granule crush stopped half-way and resumed gives the uninterrupted 
   const RunOutcome whole = test::run_quietly(spec, b, (std::filesystem::temp_directory_path() / "gp_crush_whole").string());
   REQUIRE(whole.summary.at("bonds_broken") > 0);
   test::check_resumes_bit_for_bit(spec, whole, -1, (std::filesystem::temp_directory_path() / "gp_crush_parts").string(),
-                                  make_scene_controller);
+                                  scene_types());
 }

@@ -166,7 +166,7 @@ TEST_CASE("A silo stopped during its discharge and resumed gives the uninterrupt
   opt.quiet = true;
   opt.checkpoint_every_s = -1;
   std::ostringstream log;
-  const RunOutcome b = resume_run((fs::temp_directory_path() / "gp_silo_parts").string(), opt, 1, make_scene_controller, log);
+  const RunOutcome b = resume_run((fs::temp_directory_path() / "gp_silo_parts").string(), opt, 1, scene_types(), log);
   INFO(log.str());
   REQUIRE(b.exit_code == 0);
   REQUIRE(b.rows.size() == whole.out.rows.size());
