@@ -216,7 +216,7 @@ int main(int argc, char** argv) {
       opt.stop_at_step = stop_at_step;
       opt.max_overlap = resume_max_overlap;
       gp::install_stop_signals();
-      return gp::resume_run(resume_dir, opt, threads, gp::make_scene_controller, std::cout).exit_code;
+      return gp::resume_run(resume_dir, opt, threads, gp::scene_types(), std::cout).exit_code;
     }
     if (*bench) return gp::run_benchmark(bo, std::cout);
     if (*fit) {
