@@ -171,7 +171,7 @@ void DiePressingScene::row(const System& s, std::vector<double>& out) const {
          inertial_number(s),
          punch_work_ > 0 ? ek / punch_work_ : std::nan(""),
          pore_pressure(s),
-         phase_ == Phase::Settle ? std::nan("") : pore_water(s).saturation(confined_volume(s))};
+         pore_water(s).saturation(V)};  // of the compact (its volume as above), in every phase
 }
 
 void DiePressingScene::begin_pressing(System& s) {

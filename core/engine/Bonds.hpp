@@ -26,12 +26,19 @@ struct BondList {
 
   std::size_t size() const { return i.size(); }
 
-  // Frees the spare capacity left by growing the arrays (the generator adds bonds one by one).
-  void shrink_to_fit() {
-    i.shrink_to_fit(); j.shrink_to_fit(); diameter.shrink_to_fit(); length0.shrink_to_fit(); material.shrink_to_fit();
-    normal.shrink_to_fit(); tangential.shrink_to_fit(); torsion.shrink_to_fit(); bending.shrink_to_fit();
-    plastic_strain.shrink_to_fit(); broken.shrink_to_fit(); yielded.shrink_to_fit();
+  // Every array, named once: shrink, the removal of bonds, the memory count and the checkpoint walk
+  // this list.
+  template <class F>
+  void for_each_array(F&& f) {
+    f("i", i); f("j", j); f("diameter", diameter); f("length0", length0); f("material", material); f("normal", normal);
+    f("tangential", tangential); f("torsion", torsion); f("bending", bending); f("plastic_strain", plastic_strain);
+    f("broken", broken); f("yielded", yielded);
   }
+  template <class F>
+  void for_each_array(F&& f) const { const_cast<BondList*>(this)->for_each_array([&](const char* n, const auto& a) { f(n, a); }); }
+
+  // Frees the spare capacity left by growing the arrays (the generator adds bonds one by one).
+  void shrink_to_fit() { for_each_array([](const char*, auto& a) { a.shrink_to_fit(); }); }
 
   void add(int a, int b, double d, double l0, int mat = 0) {
     if (a > b) { const int t = a; a = b; b = t; }

@@ -135,17 +135,13 @@ namespace {
 
 // Erases the bonds with an end whose new number (inv) is -1 (a removed particle).
 void drop_bonds_of_removed(BondList& b, const std::vector<int>& inv) {
-  std::size_t kept = 0;
-  for (std::size_t k = 0; k < b.size(); ++k) {
-    if (inv[b.i[k]] < 0 || inv[b.j[k]] < 0) continue;
-    auto move = [&](auto& a) { a[kept] = a[k]; };
-    move(b.i); move(b.j); move(b.diameter); move(b.length0); move(b.material); move(b.normal); move(b.tangential);
-    move(b.torsion); move(b.bending); move(b.plastic_strain); move(b.broken); move(b.yielded);
-    ++kept;
-  }
-  auto cut = [&](auto& a) { a.resize(kept); };
-  cut(b.i); cut(b.j); cut(b.diameter); cut(b.length0); cut(b.material); cut(b.normal); cut(b.tangential);
-  cut(b.torsion); cut(b.bending); cut(b.plastic_strain); cut(b.broken); cut(b.yielded);
+  std::vector<std::size_t> kept;
+  for (std::size_t k = 0; k < b.size(); ++k)
+    if (inv[b.i[k]] >= 0 && inv[b.j[k]] >= 0) kept.push_back(k);
+  b.for_each_array([&](const char*, auto& a) {
+    for (std::size_t n = 0; n < kept.size(); ++n) a[n] = a[kept[n]];
+    a.resize(kept.size());
+  });
 }
 
 // Puts old particle order[k] into slot k (particles not in order are dropped, with their pairs,

@@ -14,12 +14,9 @@ std::size_t bytes(const std::vector<T>& v) { return v.capacity() * sizeof(T); }
 MemoryUse memory_use(const System& s) {
   MemoryUse m;
   const Particles& p = s.p;
-  m.particles = bytes(p.x) + bytes(p.v) + bytes(p.w) + bytes(p.f) + bytes(p.t) + bytes(p.r) + bytes(p.m) + bytes(p.inv_m) +
-                bytes(p.inv_inertia) + bytes(p.material) + bytes(p.id) + bytes(s.search.x_at_build);
-  const BondList& b = s.bonds;
-  m.bonds = bytes(b.i) + bytes(b.j) + bytes(b.diameter) + bytes(b.length0) + bytes(b.material) + bytes(b.normal) +
-            bytes(b.tangential) + bytes(b.torsion) + bytes(b.bending) + bytes(b.plastic_strain) + bytes(b.broken) +
-            bytes(b.yielded);
+  p.for_each_array([&](const char*, const auto& a) { m.particles += bytes(a); });
+  m.particles += bytes(s.search.x_at_build);
+  s.bonds.for_each_array([&](const char*, const auto& a) { m.bonds += bytes(a); });
   const PairList& q = s.pairs;
   m.pairs = bytes(q.offset) + bytes(q.first) + bytes(q.second) + bytes(q.state) + bytes(q.block) + bytes(q.cross_slot) +
             bytes(q.cross_pair) + bytes(q.cross_offset) + bytes(q.bond) + bytes(s.cross_force) + bytes(s.cross_torque);

@@ -24,18 +24,20 @@ struct Particles {
 
   std::size_t size() const { return x.size(); }
 
-  void reserve(std::size_t n) {
-    x.reserve(n); v.reserve(n); w.reserve(n); f.reserve(n); t.reserve(n);
-    r.reserve(n); m.reserve(n); inv_m.reserve(n); inv_inertia.reserve(n); material.reserve(n); id.reserve(n);
-    clump.reserve(n);
+  // Every array, named once: reserve, shrink, permute, the memory count and the checkpoint walk
+  // this list, so a new array cannot be forgotten by one of them.
+  template <class F>
+  void for_each_array(F&& f) {
+    f("x", x); f("v", v); f("w", w); f("f", this->f); f("t", t); f("r", r); f("m", m); f("inv_m", inv_m);
+    f("inv_inertia", inv_inertia); f("material", material); f("id", id); f("clump", clump);
   }
+  template <class F>
+  void for_each_array(F&& f) const { const_cast<Particles*>(this)->for_each_array([&](const char* n, const auto& a) { f(n, a); }); }
+
+  void reserve(std::size_t n) { for_each_array([n](const char*, auto& a) { a.reserve(n); }); }
 
   // Frees the spare capacity left by growing the arrays (set-up adds particles one by one).
-  void shrink_to_fit() {
-    x.shrink_to_fit(); v.shrink_to_fit(); w.shrink_to_fit(); f.shrink_to_fit(); t.shrink_to_fit(); r.shrink_to_fit();
-    m.shrink_to_fit(); inv_m.shrink_to_fit(); inv_inertia.shrink_to_fit(); material.shrink_to_fit(); id.shrink_to_fit();
-    clump.shrink_to_fit();
-  }
+  void shrink_to_fit() { for_each_array([](const char*, auto& a) { a.shrink_to_fit(); }); }
 
   // Adds a solid sphere of uniform density.
   void add(const Vec3& pos, double radius, double density, int mat, const Vec3& vel = {}) {
@@ -61,13 +63,11 @@ struct Particles {
 
   // Reorders storage: new slot k holds old particle order[k]; particles not in order are dropped.
   void permute(const std::vector<int>& order) {
-    auto apply = [&](auto& a) {
+    for_each_array([&](const char*, auto& a) {
       auto old = a;
       a.resize(order.size());
       for (std::size_t k = 0; k < order.size(); ++k) a[k] = old[order[k]];
-    };
-    apply(x); apply(v); apply(w); apply(f); apply(t);
-    apply(r); apply(m); apply(inv_m); apply(inv_inertia); apply(material); apply(id); apply(clump);
+    });
   }
 };
 

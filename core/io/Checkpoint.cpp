@@ -17,19 +17,12 @@ namespace {
 // Every array of the state, named once: the writer and the reader walk the same list.
 template <class Sys, class F>
 void visit_arrays(Sys& s, F&& f) {
-  auto& p = s.p;
-  f("particles/x", p.x); f("particles/v", p.v); f("particles/w", p.w); f("particles/f", p.f); f("particles/t", p.t);
-  f("particles/r", p.r); f("particles/m", p.m); f("particles/inv_m", p.inv_m); f("particles/inv_inertia", p.inv_inertia);
-  f("particles/material", p.material); f("particles/id", p.id); f("particles/clump", p.clump);
+  s.p.for_each_array([&](const char* name, auto& a) { f(std::string("particles/") + name, a); });
   auto& c = s.clumps;
   f("clumps/x", c.x); f("clumps/v", c.v); f("clumps/L", c.L); f("clumps/f", c.f); f("clumps/t", c.t); f("clumps/q", c.q);
   f("clumps/m", c.m); f("clumps/inertia", c.inertia); f("clumps/offset", c.offset); f("clumps/member", c.member);
   f("clumps/body", c.body);
-  auto& b = s.bonds;
-  f("bonds/i", b.i); f("bonds/j", b.j); f("bonds/diameter", b.diameter); f("bonds/length0", b.length0);
-  f("bonds/material", b.material); f("bonds/normal", b.normal); f("bonds/tangential", b.tangential);
-  f("bonds/torsion", b.torsion); f("bonds/bending", b.bending); f("bonds/plastic_strain", b.plastic_strain);
-  f("bonds/broken", b.broken); f("bonds/yielded", b.yielded);
+  s.bonds.for_each_array([&](const char* name, auto& a) { f(std::string("bonds/") + name, a); });
   auto& q = s.pairs;
   f("pairs/offset", q.offset); f("pairs/first", q.first); f("pairs/second", q.second); f("pairs/state", q.state);
   f("pairs/block", q.block); f("pairs/cross_slot", q.cross_slot); f("pairs/cross_pair", q.cross_pair);

@@ -342,3 +342,39 @@ TEST_CASE("A die-pressing run at 5 x the stable step stops before it writes a no
   CHECK(r.diagnosis.find("unstable") != std::string::npos);
   CHECK(nonfinite_series_values(opt.out_dir + "/series.csv") == 0);
 }
+
+TEST_CASE("Removing a bonded particle drops its bonds and renumbers the others, their state carried", "[bonds][removal]") {
+  // A chain 0-1-2-3 with bonds (0,1), (1,2), (2,3), each with its own stored state. Removing particle
+  // 1 leaves one bond, old (2,3), now (1,2) with all of its state; every bond array has one entry.
+  System s = one_material_system(glass(), Interaction{});
+  for (int k = 0; k < 4; ++k) s.p.add({2e-3 * k, 0, 0}, 1e-3, 2500, 0);
+  for (int k = 0; k < 3; ++k) {
+    s.bonds.add(k, k + 1, 1e-3, 2e-3);
+    s.bonds.normal[k] = {1, 0, 0};
+    s.bonds.tangential[k] = {0, 1e-6 * (k + 1), 0};
+    s.bonds.torsion[k] = {1e-4 * (k + 1), 0, 0};
+    s.bonds.bending[k] = {0, 0, 2e-4 * (k + 1)};
+    s.bonds.plastic_strain[k] = 0.1 * (k + 1);
+    s.bonds.broken[k] = 0;
+    s.bonds.yielded[k] = k == 2;
+  }
+  s.sort_particles = false;
+  s.search.skin = 1e-4;
+  std::vector<char> gone(4, 0);
+  gone[1] = 1;
+  CHECK(remove_particles(s, gone) == 1);
+  REQUIRE(s.p.size() == 3);
+  REQUIRE(s.bonds.size() == 1);
+  s.bonds.for_each_array([](const char* name, const auto& a) {
+    INFO(name);
+    CHECK(a.size() == 1);
+  });
+  CHECK(s.bonds.i[0] == 1);
+  CHECK(s.bonds.j[0] == 2);
+  CHECK(s.bonds.tangential[0].y == 1e-6 * 3);
+  CHECK(s.bonds.torsion[0].x == 1e-4 * 3);
+  CHECK(s.bonds.bending[0].z == 2e-4 * 3);
+  CHECK(s.bonds.plastic_strain[0] == 0.1 * 3);
+  CHECK(s.bonds.yielded[0] == 1);
+  CHECK(s.p.id[1] == 2);  // the particle that was number 2
+}
