@@ -34,14 +34,26 @@ struct BondResult {
   bool yielded = false;
 };
 
+// The elastic change of a bond's stored vectors over dt, in the bond frame: the tangential
+// displacement grows with the tangential velocity, the torsion and bending moments with the
+// relative spin (G J / L0 and E I / L0). With dt = 1 s these are the rates the CVODE reference
+// integrates (core/engine/ReferenceIntegrator.cpp), so both paths use this one function.
+struct BondIncrements {
+  Vec3 tangential, torsion, bending;
+};
+inline BondIncrements elastic_increments(const BondMaterialData& p, const BondGeometry& g, const BondKinematics& k, double dt) {
+  const double G = p.shear();
+  return {k.vt * dt, k.wn * -(dt * G * g.J / g.L0), k.wt * -(dt * p.young * g.I / g.L0)};
+}
+
 namespace bond_detail {
 // Elastic tangential, torsion and bending updates shared by both models; returns the tangential force on i.
 inline Vec3 shear_and_moments(const BondMaterialData& p, const BondGeometry& g, const BondKinematics& k, BondState& s, double dt) {
-  const double G = p.shear();
-  s.tangential += k.vt * dt;
-  s.torsion -= k.wn * (dt * G * g.J / g.L0);
-  s.bending -= k.wt * (dt * p.young * g.I / g.L0);
-  return s.tangential * (-G * g.A / g.L0);
+  const BondIncrements d = elastic_increments(p, g, k, dt);
+  s.tangential += d.tangential;
+  s.torsion += d.torsion;
+  s.bending += d.bending;
+  return s.tangential * (-p.shear() * g.A / g.L0);
 }
 inline void finish(BondResult& r, const BondKinematics& k, const Vec3& fn, const Vec3& ft, const BondState& s) {
   r.force_i = fn + ft;

@@ -236,18 +236,19 @@ struct Problem {
       const Vec3 omega = cross(kk.n, ndot) + kk.n * (0.5 * dot(p.w[i] + p.w[j], kk.n));
       bs[k].strain_rate = dot(dv, kk.n) / b.length0[k];
       const Vec3 T = get(Y, o), Q = get(Y, o + 3), B = get(Y, o + 6);
-      Vec3 dT = cross(omega, T) + kk.vt;
+      const BondIncrements rate = elastic_increments(mat, g, kk, 1.0);  // per second: the rates
+      Vec3 dT = cross(omega, T) + rate.tangential;
       if (plastic && bs[k].tangential == Friction::Slide) {
         const Vec3 h = direction(T, kk.vt);
         dT -= h * std::max(dot(kk.vt, h), 0.0);  // on the cap: no outward growth
       }
       put(D, o, dT);
-      put(D, o + 3, cross(omega, Q) - kk.wn * (mat.shear() * g.J / g.L0));
-      put(D, o + 6, cross(omega, B) - kk.wt * (mat.young * g.I / g.L0));
+      put(D, o + 3, cross(omega, Q) + rate.torsion);
+      put(D, o + 6, cross(omega, B) + rate.bending);
       // Plastic flow only outward from the yield surface (until the unloading switch, a little later).
-      const double rate = bs[k].strain_rate;
+      const double strain_rate = bs[k].strain_rate;
       const Normal nm = bs[k].normal;
-      D[o + 9] = nm == Normal::YieldTension ? std::max(rate, 0.0) : (nm == Normal::YieldCompression ? std::min(rate, 0.0) : 0.0);
+      D[o + 9] = nm == Normal::YieldTension ? std::max(strain_rate, 0.0) : (nm == Normal::YieldCompression ? std::min(strain_rate, 0.0) : 0.0);
     }
   }
 
