@@ -76,7 +76,7 @@ void DiePressingScene::save_state(std::vector<double>& out) const {
          at_stress_.density_dry, at_stress_.porosity, double(stress_at_.size())};
   out.insert(out.end(), stress_at_.begin(), stress_at_.end());
   out.insert(out.end(), {unloaded_.height, unloaded_.density_wet, unloaded_.density_dry, unloaded_.porosity, unloaded_.height_at_peak});
-  out.insert(out.end(), {max_pore_pressure_, strain_saturated_, pore_pressure_at_stress_});
+  out.insert(out.end(), {max_pore_pressure_, strain_saturated_, pore_pressure_at_stress_, water_at_start_});
 }
 
 void DiePressingScene::load_state(const std::vector<double>& in) {
@@ -92,7 +92,7 @@ void DiePressingScene::load_state(const std::vector<double>& in) {
   for (double& v : stress_at_) v = get();
   unloaded_.height = get(); unloaded_.density_wet = get(); unloaded_.density_dry = get(); unloaded_.porosity = get();
   unloaded_.height_at_peak = get();
-  max_pore_pressure_ = get(); strain_saturated_ = get(); pore_pressure_at_stress_ = get();
+  max_pore_pressure_ = get(); strain_saturated_ = get(); pore_pressure_at_stress_ = get(); water_at_start_ = get();
 }
 
 double DiePressingScene::strain(const System& s) const {
@@ -104,16 +104,22 @@ double DiePressingScene::stress(const System& s) const { return s.walls[punch_].
 PoreWater DiePressingScene::pore_water(const System& s) const {
   PoreWater pw;
   pw.bulk_modulus = d_.water_bulk_modulus;
-  pw.water_volume = d_.pore_water ? s.water_mass / d_.water_density : 0.0;
+  pw.water_volume = d_.pore_water != DiePressingSpec::PoreWaterModel::None ? s.water_mass / d_.water_density : 0.0;
   pw.solid_volume = s.solid_volume;
   return pw;
 }
 
 double DiePressingScene::confined_volume(const System& s) const { return area_ * (s.walls[punch_].point.z - floor_z_); }
 
+void DiePressingScene::drain(System& s) {
+  // The water the pores under the punch cannot hold leaves the die; it never comes back.
+  const double room = (confined_volume(s) - s.solid_volume) * d_.water_density;
+  if (s.water_mass > room) s.water_mass = std::max(room, 0.0);
+}
+
 double DiePressingScene::pore_pressure(const System& s) const {
   // The water is confined by the punch once pressing begins; while the bed settles it is open.
-  if (!d_.pore_water || phase_ == Phase::Settle) return 0;
+  if (!undrained() || phase_ == Phase::Settle) return 0;
   return pore_water(s).pressure(confined_volume(s));
 }
 
@@ -177,6 +183,7 @@ void DiePressingScene::row(const System& s, std::vector<double>& out) const {
 void DiePressingScene::begin_pressing(System& s) {
   const double top = particles_top(s);
   settle_time_ = s.time;
+  water_at_start_ = s.water_mass;
   s.gravity = gravity_;
   h0_ = top - floor_z_;
   z0_ = top;
@@ -274,7 +281,10 @@ bool DiePressingScene::after_step(System& s) {
         }
         const double u = pore_pressure(s);
         if (u > max_pore_pressure_) max_pore_pressure_ = u;
-        if (std::isnan(strain_saturated_) && d_.pore_water && pore_water(s).saturation(confined_volume(s)) >= 1) strain_saturated_ = e;
+        if (std::isnan(strain_saturated_) && d_.pore_water != DiePressingSpec::PoreWaterModel::None &&
+            pore_water(s).saturation(confined_volume(s)) >= 1)
+          strain_saturated_ = e;
+        if (drained()) drain(s);
         last_strain_ = e;
         last_stress_ = st;
       }
@@ -420,19 +430,30 @@ void DiePressingScene::summary(const System& s, std::map<std::string, double>& v
     const double own_bound = (1 + X) / (s.solid_volume / s.solid_mass + X / d_.water_density);
     v["no_air_bound_of_the_bed_kg_m3"] = own_bound;
     const auto bound_at = [&](double u) {  // the no-air bound with the water compressed by u
-      const double squeeze = d_.pore_water ? std::max(0.0, 1 - u / d_.water_bulk_modulus) : 1.0;
+      const double squeeze = undrained() ? std::max(0.0, 1 - u / d_.water_bulk_modulus) : 1.0;
       return (1 + X) / (s.solid_volume / s.solid_mass + squeeze * X / d_.water_density);
     };
     const auto beyond = [&](const char* when, double dens, double u) {
       if (!(dens > bound_at(u) * (1 + 1e-6))) return;
       out << "  warning: " << when << " the compact (" << dens / 1e3 << " g/cm3 wet) is denser than its no-air bound ("
           << own_bound / 1e3 << " g/cm3: its solids with its water in every pore): the contacts' overlaps took volume the bed "
-          << "does not have" << (d_.pore_water ? "\n" : ", and the pore water that would carry the load is off (/die_pressing/pore_water)\n");
+          << "does not have" << (undrained() ? "\n" : ", and the pore water that would carry the load is off (/die_pressing/pore_water)\n");
     };
     if (!std::isnan(at_stress_.strain)) beyond(("at " + fmt_mpa(d_.report_stress)).c_str(), at_stress_.density_wet, pore_pressure_at_stress_);
     if (!std::isnan(unloaded_.height)) beyond("after unloading", unloaded_.density_wet, 0.0);
   }
-  if (d_.pore_water && s.water_mass > 0) {
+  if (drained() && water_at_start_ > 0) {
+    const double lost = water_at_start_ - s.water_mass;
+    v["water_squeezed_out_kg"] = lost;
+    if (!std::isnan(strain_saturated_)) v["strain_saturated"] = strain_saturated_;
+    if (std::isnan(strain_saturated_))
+      out << "  pore water (drained): the pores never filled: the compact kept all its water\n";
+    else
+      out << "  pore water (drained): the pores filled at strain " << strain_saturated_ << "; " << 100 * lost / water_at_start_
+          << " % of the water (" << lost * 1e6 << " mg) left the die, and the densities above are of the compact with what remained ("
+          << 100 * s.water_mass / s.solid_mass << " % of the solids' mass, dry basis)\n";
+  }
+  if (undrained() && s.water_mass > 0) {
     v["max_pore_pressure_Pa"] = max_pore_pressure_;
     if (!std::isnan(strain_saturated_)) v["strain_saturated"] = strain_saturated_;
     if (!std::isnan(at_stress_.strain)) v["pore_pressure" + at + "_Pa"] = pore_pressure_at_stress_;

@@ -57,8 +57,13 @@ class DiePressingScene final : public SceneController {
   double inertial_number(const System& s) const;
   PoreWater pore_water(const System& s) const;
   double confined_volume(const System& s) const;  // die cross-section x (punch - floor) [m^3]
-  // Pore water: the largest pressure, the strain at which the pores first filled, the pressure at the report stress.
+  // Pore water: the largest pressure, the strain at which the pores first filled, the pressure at
+  // the report stress; drained, the water the compact held when pressing began and the least since.
   double max_pore_pressure_ = 0, strain_saturated_ = std::nan(""), pore_pressure_at_stress_ = 0;
+  double water_at_start_ = 0;
+  bool undrained() const { return d_.pore_water == DiePressingSpec::PoreWaterModel::Undrained; }
+  bool drained() const { return d_.pore_water == DiePressingSpec::PoreWaterModel::Drained; }
+  void drain(System& s);
 };
 
 }  // namespace gp

@@ -29,7 +29,10 @@ std::shared_ptr<const SceneSection> read_die_pressing(JsonObject& o, SceneSpec& 
   d.relax_time = o.number("relax_s", 0, kInf, 0.0, false, "s");
   if (d.relax_time > 0 && !d.withdraw) o.diag().error(o.path() + "/relax_s", "the compact relaxes after the withdrawal: set \"withdraw\": true");
   if (auto pw = o.object("pore_water")) {
-    d.pore_water = pw->string("model", {"undrained", "none"}, "undrained") == "undrained";
+    const std::string m = pw->string("model", {"undrained", "drained", "none"}, "undrained");
+    d.pore_water = m == "undrained" ? DiePressingSpec::PoreWaterModel::Undrained
+                   : m == "drained" ? DiePressingSpec::PoreWaterModel::Drained
+                                    : DiePressingSpec::PoreWaterModel::None;
     d.water_bulk_modulus = pw->number("bulk_modulus_Pa", 1e6, 1e12, d.water_bulk_modulus, true, "Pa");
     d.water_density = pw->number("water_density_kg_m3", 1, 1e5, d.water_density, true, "kg/m^3");
     pw->finish();
@@ -87,7 +90,7 @@ json DiePressingSpec::record() const {
   json j = {{"punch_speed_m_s", punch_speed}, {"target_strain", target_strain}, {"target_stress_Pa", target_stress},
             {"hold_time_s", hold_time}, {"withdraw", withdraw}, {"withdraw_speed_m_s", withdraw_speed},
             {"report_strains", report_strains}, {"report_stress_Pa", report_stress},
-            {"pore_water", pore_water ? "undrained" : "none"}, {"pore_water_bulk_modulus_Pa", water_bulk_modulus}};
+            {"pore_water", pore_water == PoreWaterModel::Undrained ? "undrained" : pore_water == PoreWaterModel::Drained ? "drained" : "none"}, {"pore_water_bulk_modulus_Pa", water_bulk_modulus}};
   add_settle_record(j, settle, true, true);
   return j;
 }

@@ -35,9 +35,12 @@ struct DiePressingSpec final : SceneSection {
   std::vector<double> report_strains{0.15, 0.35, 0.60};  // summary: stress at these strains
   double report_stress = 25e6;    // summary: density, porosity and strain when the stress first reaches this [Pa]
   bool park_punch_above_bed = false;  // generated bed: lift the punch above it at the start
-  // Undrained pore water (models/PoreWater.hpp): once the air is gone the water carries load and the
-  // punch stress is the grains' plus the pore pressure. Off: the grains alone, however full the pores.
-  bool pore_water = true;
+  // Pore water (models/PoreWater.hpp) once the compact has no air left. Undrained: it stays and
+  // carries load, the punch stress is the grains' plus the pore pressure. Drained: the excess leaves
+  // the die (past the punch) and carries nothing, so the compact loses water. None: the grains
+  // alone, however full the pores (the overlaps can take volume the compact does not have).
+  enum class PoreWaterModel { Undrained, Drained, None };
+  PoreWaterModel pore_water = PoreWaterModel::Undrained;
   double water_bulk_modulus = 2.2e9;  // [Pa]
   double water_density = 1000;        // [kg/m^3]
   std::optional<CompactionReference> experiment;

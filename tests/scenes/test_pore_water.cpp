@@ -48,7 +48,7 @@ TEST_CASE("A sphere pressed in a die whose pores fill: the punch force splits in
   const double A = kPi * Rd * Rd, Vs = 4.0 / 3.0 * kPi * R * R * R;
   const double Vw = A * (2 * R - cs) - Vs;
   const double X = Vw * 1000.0 / (Vs * 2500.0), w = 100 * X / (1 + X);  // wet-basis moisture that holds Vw
-  const auto scene = [&](bool pore_water) {
+  const auto scene = [&](const char* pore_water) {
     return json{
         {"scene", "die_pressing"},
         {"materials", {{{"name", "glass"}, {"density_kg_m3", 2500}, {"young_Pa", 6.3e10}, {"poisson", 0.22}},
@@ -64,17 +64,17 @@ TEST_CASE("A sphere pressed in a die whose pores fill: the punch force splits in
          {{"die_wall", "die"}, {"punch_wall", "punch"}, {"floor_wall", "floor"}, {"settle", {{"max_time_s", 0}}},
           {"punch_speed_m_s", 0.002}, {"target_stress_Pa", F / A}, {"hold_s", 1e-4}, {"withdraw", true},
           {"relax_s", 2e-4}, {"report", {{"stress_Pa", 1e6}}},
-          {"pore_water", {{"model", pore_water ? "undrained" : "none"}, {"bulk_modulus_Pa", K}}}}},
+          {"pore_water", {{"model", pore_water}, {"bulk_modulus_Pa", K}}}}},
         {"moisture", {{"value_percent", w}, {"basis", "wet"}}},
         {"time_step", {{"fraction_of_critical", 0.3}}},
         {"output", {{"series_interval_s", 1e-5}}}};
   };
   const auto dir = std::filesystem::temp_directory_path() / "gp_pore_water";
   std::filesystem::create_directories(dir);
-  const auto run = [&](bool pore_water) {
+  const auto run = [&](const char* pore_water) {
     const SceneSpec spec = read_scene_text(scene(pore_water).dump(), (dir / "sphere.json").string());
     BuiltScene b = build_scene(spec, make_scene_controller(spec));
-    return run_quietly(spec, b, (dir / (pore_water ? "wet" : "none")).string()).summary;
+    return run_quietly(spec, b, (dir / pore_water).string()).summary;
   };
   // The analytic compression at F, with and without the water.
   const double es = 1.0 / ((1 - 0.22 * 0.22) / 6.3e10 + (1 - 0.3 * 0.3) / 2.1e11);
@@ -90,7 +90,7 @@ TEST_CASE("A sphere pressed in a die whose pores fill: the punch force splits in
   };
   const double c_wet = solve(true), c_dry = solve(false);
   REQUIRE(c_wet > cs);  // the pores fill before the target: the water takes part
-  const auto wet = run(true), none = run(false);
+  const auto wet = run("undrained"), none = run("none"), drained = run("drained");
   const double h_wet = wet.at("bed_height_m") * (1 - wet.at("strain_at_max_stress"));
   const double h_none = none.at("bed_height_m") * (1 - none.at("strain_at_max_stress"));
   INFO("moisture " << w << " wt.%; compression at 10 N: analytic " << c_wet << " m with the water, " << c_dry << " m without; run "
@@ -112,4 +112,14 @@ TEST_CASE("A sphere pressed in a die whose pores fill: the punch force splits in
   CHECK(none.count("max_pore_pressure_Pa") == 0);
   // Unloaded, the water presses on nothing: the sphere is whole again (2R high), as without water.
   CHECK(wet.at("compact_height_after_unloading_m") == Approx(2 * R).epsilon(1e-5));
+  // Drained, the water the pores cannot hold leaves the die: the sphere alone carries F (as without
+  // water), and the compact keeps only the water that fits its pores at the deepest punch position.
+  const double h_drained = drained.at("bed_height_m") * (1 - drained.at("strain_at_max_stress"));
+  CHECK(2 * R - h_drained == Approx(c_dry).epsilon(0.01));
+  CHECK(drained.count("max_pore_pressure_Pa") == 0);
+  const double kept = (A * h_drained - Vs) * 1000.0, water0 = Vw * 1000.0;
+  CHECK(drained.at("water_squeezed_out_kg") == Approx(water0 - kept).epsilon(1e-3));
+  const double solids = Vs * 2500.0;
+  CHECK(drained.at("green_density_wet_after_unloading_kg_m3") == Approx((solids + kept) / (A * 2 * R)).epsilon(1e-3));
+  CHECK(drained.at("strain_saturated") == Approx(cs / (2 * R)).epsilon(0.02));
 }
