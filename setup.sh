@@ -36,5 +36,5 @@ case "$mode" in
   # Tests run one at a time: each one uses all cores through OpenMP.
   --test) cd build && ctest --output-on-failure ;;
   --build) echo "setup: built build/granupress" ;;
-  *) ./build/granupress run scenes/porcelain/die_pressing.json --out out/porcelain ;;
+  *) ./build/granupress run scenes/porcelain/bulk_bed_default.json --out out/porcelain ;;
 esac

@@ -66,7 +66,9 @@ void DiePressingScene::start(System& s) {
   for (std::size_t i = 0; i < s.p.size(); ++i) dsum += 2 * s.p.r[i], rho += s.materials[s.p.material[i]].density;
   mean_diameter_ = s.p.size() ? dsum / double(s.p.size()) : 0;
   mean_density_ = s.p.size() ? s.mass_scale * rho / double(s.p.size()) : 0;  // the density the dynamics see
-  est_total_ = d_.settle.max_time + 2 * 0.6 * (top - floor_z_) * std::max(d_.target_strain, 0.3) / d_.punch_speed + d_.hold_time;
+  // Pressed to a stress, granule beds reach 25 MPa at 45-60 % strain: half the bed's height.
+  const double strain = d_.target_strain > 0 ? std::max(d_.target_strain, 0.3) : 0.5;
+  est_total_ = d_.settle.max_time + 2 * 0.6 * (top - floor_z_) * strain / d_.punch_speed + d_.hold_time;
 }
 
 void DiePressingScene::save_state(std::vector<double>& out) const {
@@ -233,10 +235,11 @@ void DiePressingScene::begin_pressing(System& s) {
     }
   }
   restart_motion(punch, std::move(stages));
-  const double travel = d_.target_strain > 0 ? d_.target_strain * h0_ : 0.3 * h0_;
+  // To a stress the travel is not known: about half the bed's height (granule beds reach 25 MPa
+  // at 45-60 % strain); the estimate is redone when the press ends.
+  const double travel = d_.target_strain > 0 ? d_.target_strain * h0_ : 0.5 * h0_;
   t_press_ = travel / d_.punch_speed;
-  const double lift = d_.withdraw_distance > 0 ? d_.withdraw_distance : travel;
-  est_total_ = s.time + t_press_ + d_.hold_time + (d_.withdraw ? lift / d_.withdraw_speed + d_.relax_time : 0);
+  est_total_ = s.time + t_press_ + after_press_duration(travel);
   phase_ = Phase::Press;
   rebuild_neighbors(s);  // the punch jumped
 }
@@ -290,8 +293,10 @@ bool DiePressingScene::after_step(System& s) {
       }
       Wall& punch = s.walls[punch_];
       if (phase_ == Phase::Press && d_.target_stress > 0 && st >= d_.target_stress && punch.motion.active() &&
-          punch.motion.active()->label == "press")
+          punch.motion.active()->label == "press") {
         punch.motion.end_stage(punch.point);
+        est_total_ = s.time + after_press_duration(z0_ - punch.point.z);  // the press's travel is known now
+      }
       if (phase_ != Phase::Withdraw) unloaded_.height_at_peak = punch.point.z - floor_z_;  // the last loaded height
       if (punch.motion.done()) {
         if (d_.withdraw) measure_unloaded(s);
@@ -309,6 +314,11 @@ bool DiePressingScene::after_step(System& s) {
     case Phase::Done: return true;
   }
   return true;
+}
+
+double DiePressingScene::after_press_duration(double travel) const {
+  const double lift = d_.withdraw_distance > 0 ? d_.withdraw_distance : travel;
+  return d_.hold_time + (d_.withdraw ? lift / d_.withdraw_speed + d_.relax_time : 0);
 }
 
 double DiePressingScene::progress(const System& s) const { return est_total_ > 0 ? s.time / est_total_ : 0; }

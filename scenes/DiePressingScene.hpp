@@ -39,6 +39,7 @@ class DiePressingScene final : public SceneController {
 
  private:
   void begin_pressing(System& s);
+  double after_press_duration(double travel) const;  // hold, withdrawal and relaxation [s]
   enum class Phase { Settle, Press, Hold, Withdraw, Done };
   void measure_unloaded(const System& s);
   DiePressingSpec d_;

@@ -189,7 +189,10 @@ def main():
     view.CameraViewUp = [0, 0, 1]
     view.CameraParallelProjection = 0
     view.ResetCamera(b[0], b[1], b[2], b[3], b[4], b[5])
-    view.CameraPosition = [c + 0.75 * (p - c) for p, c in zip(view.CameraPosition, view.CameraFocalPoint)]  # closer: less margin
+    # Closer, for less margin, unless the bed is taller than wide (a bulk bed in a narrow die),
+    # which the bounding sphere of ResetCamera then only just holds.
+    closer = 0.75 if (b[5] - b[4]) <= builtins.max(b[1] - b[0], b[3] - b[2]) else 1.0
+    view.CameraPosition = [c + closer * (p - c) for p, c in zip(view.CameraPosition, view.CameraFocalPoint)]
     camera = [list(view.CameraPosition), list(view.CameraFocalPoint), list(view.CameraViewUp)]
 
     written = []

@@ -337,6 +337,9 @@ TEST_CASE("The command line refuses a scene with a bad include with exit code 2,
                                                         (d / "porcelain_paper.json").string()));
   rc = std::system((std::string(bin) + " check scenes/porcelain/die_pressing.json > " + out + " 2>&1").c_str());
   CHECK(WEXITSTATUS(rc) == 0);
+  // setup.sh's default scene, the bulk bed.
+  rc = std::system((std::string(bin) + " check scenes/porcelain/bulk_bed_default.json > " + out + " 2>&1").c_str());
+  CHECK(WEXITSTATUS(rc) == 0);
 }
 
 TEST_CASE("The scripts' resolver (core/io/scene_include.py) gives what granupress gives, and refuses the same cycle", "[include][python]") {
