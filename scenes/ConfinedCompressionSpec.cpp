@@ -6,10 +6,6 @@
 
 namespace gp {
 
-namespace {
-constexpr double kInf = JsonObject::kInf;
-}  // namespace
-
 std::shared_ptr<const SceneSection> read_confined(JsonObject& o, SceneSpec& s) {
   ConfinedCompressionSpec c;
   c.box = o.string("box_wall");

@@ -6,10 +6,6 @@
 
 namespace gp {
 
-namespace {
-constexpr double kInf = JsonObject::kInf;
-}  // namespace
-
 std::shared_ptr<const SceneSection> read_die_pressing(JsonObject& o, SceneSpec& s) {
   DiePressingSpec d;
   const std::vector<std::string> names = wall_names(s);

@@ -6,10 +6,6 @@
 
 namespace gp {
 
-namespace {
-constexpr double kInf = JsonObject::kInf;
-}  // namespace
-
 std::shared_ptr<const SceneSection> read_direct_shear(JsonObject& o, SceneSpec& s) {
   DirectShearSpec c;
   c.cell = o.string("cell_wall");

@@ -6,10 +6,6 @@
 
 namespace gp {
 
-namespace {
-constexpr double kInf = JsonObject::kInf;
-}  // namespace
-
 std::shared_ptr<const SceneSection> read_crush(JsonObject& o, SceneSpec& s) {
   CrushSpec c;
   const std::vector<std::string> names = wall_names(s);

@@ -6,10 +6,6 @@
 
 namespace gp {
 
-namespace {
-constexpr double kInf = JsonObject::kInf;
-}  // namespace
-
 std::shared_ptr<const SceneSection> read_silo(JsonObject& o, SceneSpec& s) {
   SiloDischargeSpec c;
   c.plug = o.string("orifice_plug", wall_names(s));

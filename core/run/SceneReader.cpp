@@ -20,7 +20,6 @@ namespace gp {
 
 namespace {
 
-constexpr double kInf = JsonObject::kInf;
 
 // Paths in a scene file are relative to the scene file's folder.
 std::string relative_to(const std::string& scene_file, const std::string& path) {

@@ -5,10 +5,6 @@
 
 namespace gp {
 
-namespace {
-constexpr double kInf = JsonObject::kInf;
-}  // namespace
-
 std::string format_number(double v) {
   std::ostringstream o;
   o << std::setprecision(6) << v;

@@ -9,6 +9,9 @@
 
 namespace gp {
 
+// The open upper end of an allowed range.
+inline constexpr double kInf = JsonObject::kInf;
+
 // A number as messages print it (6 significant digits).
 std::string format_number(double v);
 // The names of the scene's walls, the allowed values of a key that names one.

@@ -10,6 +10,7 @@
 #include "core/io/JsonReader.hpp"
 #include "core/run/SceneRunner.hpp"
 #include "scenes/SceneTypes.hpp"
+#include "tests/SphereInDie.hpp"
 #include "tests/TestRuns.hpp"
 
 using namespace gp;
@@ -26,24 +27,10 @@ TEST_CASE("After unloading, one elastic sphere pressed in the die springs back b
   // Hertz's delta = (3 F / (4 E* sqrt(R)))^(2/3) at the floor and at the punch; unloaded it is 2R
   // again (less the overlap under its own weight, 1e-4 of delta).
   const double R = 5e-4, Rd = 1e-3, F = 10.0;
-  const json scene = {
-      {"scene", "die_pressing"},
-      {"materials", {{{"name", "glass"}, {"density_kg_m3", 2500}, {"young_Pa", 6.3e10}, {"poisson", 0.22}},
-                     {{"name", "steel"}, {"density_kg_m3", 7800}, {"young_Pa", 2.1e11}, {"poisson", 0.3}}}},
-      {"interactions", {{{"materials", {"glass", "glass"}}, {"restitution", 0.5}, {"sliding_friction", 0.3}},
-                        {{"materials", {"glass", "steel"}}, {"restitution", 0.5}, {"sliding_friction", 0.3}}}},
-      {"particles", {{"list", {{{"position_m", {0, 0, R}}, {"radius_m", R}, {"material", "glass"}}}}}},
-      {"walls",
-       {{{"name", "die"}, {"type", "cylinder"}, {"material", "steel"}, {"point_m", {0, 0, 0}}, {"axis", {0, 0, 1}}, {"radius_m", Rd}},
-        {{"name", "floor"}, {"type", "plane"}, {"material", "steel"}, {"point_m", {0, 0, 0}}, {"normal", {0, 0, 1}}},
-        {{"name", "punch"}, {"type", "disc"}, {"material", "steel"}, {"point_m", {0, 0, 2.2 * R}}, {"normal", {0, 0, -1}}, {"radius_m", Rd}}}},
-      {"die_pressing",
-       {{"die_wall", "die"}, {"punch_wall", "punch"}, {"floor_wall", "floor"}, {"settle", {{"max_time_s", 0}}},
-        {"punch_speed_m_s", 0.005}, {"target_stress_Pa", F / (kPi * Rd * Rd)}, {"hold_s", 2e-4}, {"withdraw", true},
-        {"relax_s", 2e-4}, {"report", {{"stress_Pa", 1e6}}}}},
-      {"moisture", {{"value_percent", 5.0}, {"basis", "wet"}}},
-      {"time_step", {{"fraction_of_critical", 0.3}}},
-      {"output", {{"series_interval_s", 1e-5}}}};
+  json scene = test::sphere_in_die(R, Rd, 5.0);
+  const json pressing{{"punch_speed_m_s", 0.005}, {"target_stress_Pa", F / (kPi * Rd * Rd)}, {"hold_s", 2e-4}, {"withdraw", true},
+                           {"relax_s", 2e-4}, {"report", {{"stress_Pa", 1e6}}}};
+  for (const auto& [k, v] : pressing.items()) scene["die_pressing"][k] = v;
   json with_experiment = scene;
   // The measured laws to print beside the run (the porcelain paper's Table 3, as data/ gives them).
   with_experiment["die_pressing"]["experiment"] = {{"pressure_Pa", 25e6},

@@ -13,6 +13,7 @@
 #include "core/run/SceneRunner.hpp"
 #include "models/PoreWater.hpp"
 #include "scenes/SceneTypes.hpp"
+#include "tests/SphereInDie.hpp"
 #include "tests/TestRuns.hpp"
 
 using namespace gp;
@@ -49,25 +50,12 @@ TEST_CASE("A sphere pressed in a die whose pores fill: the punch force splits in
   const double Vw = A * (2 * R - cs) - Vs;
   const double X = Vw * 1000.0 / (Vs * 2500.0), w = 100 * X / (1 + X);  // wet-basis moisture that holds Vw
   const auto scene = [&](const char* pore_water) {
-    return json{
-        {"scene", "die_pressing"},
-        {"materials", {{{"name", "glass"}, {"density_kg_m3", 2500}, {"young_Pa", 6.3e10}, {"poisson", 0.22}},
-                       {{"name", "steel"}, {"density_kg_m3", 7800}, {"young_Pa", 2.1e11}, {"poisson", 0.3}}}},
-        {"interactions", {{{"materials", {"glass", "glass"}}, {"restitution", 0.5}, {"sliding_friction", 0.3}},
-                          {{"materials", {"glass", "steel"}}, {"restitution", 0.5}, {"sliding_friction", 0.3}}}},
-        {"particles", {{"list", {{{"position_m", {0, 0, R}}, {"radius_m", R}, {"material", "glass"}}}}}},
-        {"walls",
-         {{{"name", "die"}, {"type", "cylinder"}, {"material", "steel"}, {"point_m", {0, 0, 0}}, {"axis", {0, 0, 1}}, {"radius_m", Rd}},
-          {{"name", "floor"}, {"type", "plane"}, {"material", "steel"}, {"point_m", {0, 0, 0}}, {"normal", {0, 0, 1}}},
-          {{"name", "punch"}, {"type", "disc"}, {"material", "steel"}, {"point_m", {0, 0, 2.2 * R}}, {"normal", {0, 0, -1}}, {"radius_m", Rd}}}},
-        {"die_pressing",
-         {{"die_wall", "die"}, {"punch_wall", "punch"}, {"floor_wall", "floor"}, {"settle", {{"max_time_s", 0}}},
-          {"punch_speed_m_s", 0.002}, {"target_stress_Pa", F / A}, {"hold_s", 1e-4}, {"withdraw", true},
-          {"relax_s", 2e-4}, {"report", {{"stress_Pa", 1e6}}},
-          {"pore_water", {{"model", pore_water}, {"bulk_modulus_Pa", K}}}}},
-        {"moisture", {{"value_percent", w}, {"basis", "wet"}}},
-        {"time_step", {{"fraction_of_critical", 0.3}}},
-        {"output", {{"series_interval_s", 1e-5}}}};
+    json j = test::sphere_in_die(R, Rd, w);
+    const json pressing{{"punch_speed_m_s", 0.002}, {"target_stress_Pa", F / A}, {"hold_s", 1e-4}, {"withdraw", true},
+                             {"relax_s", 2e-4}, {"report", {{"stress_Pa", 1e6}}},
+                             {"pore_water", {{"model", pore_water}, {"bulk_modulus_Pa", K}}}};
+    for (const auto& [k, v] : pressing.items()) j["die_pressing"][k] = v;
+    return j;
   };
   const auto dir = std::filesystem::temp_directory_path() / "gp_pore_water";
   std::filesystem::create_directories(dir);
