@@ -75,6 +75,23 @@ using ContactLawVariant =
 inline std::vector<std::string> elastic_model_names() { return kind_names(ElasticModels{}); }
 inline std::vector<std::string> rolling_model_names() { return kind_names(RollingModels{}); }
 
+// What a law asks of the scene's interactions, from its own flags (the reader compares no names):
+// kSpringConstants, the springs kn_N_m and ks_N_m; kPlastic, the yield pressure yield_pressure_Pa.
+struct ElasticModelNeeds {
+  bool spring_constants = false, yield_pressure = false;
+};
+namespace contact_law_detail {
+template <class... E>
+ElasticModelNeeds needs_of(TypeList<E...>, const std::string& name) {
+  ElasticModelNeeds n;
+  (void)((name == E::kName ? (n = ElasticModelNeeds{requires { E::kSpringConstants; }, requires { E::kPlastic; }}, true) : false) || ...);
+  return n;
+}
+}  // namespace contact_law_detail
+inline ElasticModelNeeds elastic_model_needs(const std::string& elastic) {
+  return contact_law_detail::needs_of(ElasticModels{}, elastic);
+}
+
 // The one place where names from scene files map to laws; false for a name not in the lists.
 inline bool make_contact_law(const std::string& elastic, const std::string& rolling, ContactLawVariant& out) {
   return contact_law_detail::make_from(ElasticModels{}, RollingModels{}, elastic, rolling, out);

@@ -16,6 +16,7 @@ namespace gp {
 struct LinearSpringDashpot {
   static constexpr const char* kName = "linear";
   static constexpr double kTangentOverSecant = 1.0;  // dFn_el/d(delta) = kn = Fn_el / delta
+  static constexpr bool kSpringConstants = true;      // its interactions give kn_N_m and ks_N_m
   struct Params {
     double kn = 0, ks = 0;  // [N/m]
     double damp = 0;        // -2 beta >= 0

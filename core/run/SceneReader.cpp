@@ -180,7 +180,8 @@ void read_materials(JsonObject& root, SceneSpec& s) {
 void read_interactions(JsonObject& root, SceneSpec& s) {
   const int nm = int(s.materials.size());
   s.interactions.resize(nm);
-  const bool linear = s.contact_model == "linear";
+  const ElasticModelNeeds needs = elastic_model_needs(s.contact_model);
+  const bool linear = needs.spring_constants;
   for (JsonObject& o : root.objects("interactions", true, 1)) {
     const auto names = o.strings("materials", 2);
     const int a = material_index(s.materials, names[0], o, "materials/0");
@@ -190,7 +191,7 @@ void read_interactions(JsonObject& root, SceneSpec& s) {
     ia.sliding_friction = parameter(o, "sliding_friction", 0, 100, 0.5, false, "", s, MoistureParameter::Target::SlidingFriction, a, b);
     ia.rolling_friction = parameter(o, "rolling_friction", 0, 100, 0.0, false, "", s, MoistureParameter::Target::RollingFriction, a, b);
     // The elastic-plastic law's limiting contact pressure (models/ThorntonPlastic.hpp); 0 or absent: elastic.
-    if (s.contact_model == "hertz_mindlin_plastic")
+    if (needs.yield_pressure)
       ia.yield_pressure = parameter(o, "yield_pressure_Pa", 0, kInf, 0.0, false, "Pa", s, MoistureParameter::Target::YieldPressure, a, b);
     if (linear) {
       ia.kn = o.number("kn_N_m", 0, kInf, std::nullopt, true, "N/m");
