@@ -447,7 +447,10 @@ void DiePressingScene::summary(const System& s, std::map<std::string, double>& v
       if (!(dens > bound_at(u) * (1 + 1e-6))) return;
       out << "  warning: " << when << " the compact (" << dens / 1e3 << " g/cm3 wet) is denser than its no-air bound ("
           << own_bound / 1e3 << " g/cm3: its solids with its water in every pore): the contacts' overlaps took volume the bed "
-          << "does not have" << (undrained() ? "\n" : ", and the pore water that would carry the load is off (/die_pressing/pore_water)\n");
+          << "does not have"
+          << (undrained() ? "\n"
+              : drained() ? " (drained: the water that could carry the load left the die)\n"
+                          : ", and the pore water that would carry the load is off (/die_pressing/pore_water)\n");
     };
     if (!std::isnan(at_stress_.strain)) beyond(("at " + fmt_mpa(d_.report_stress)).c_str(), at_stress_.density_wet, pore_pressure_at_stress_);
     if (!std::isnan(unloaded_.height)) beyond("after unloading", unloaded_.density_wet, 0.0);
