@@ -52,7 +52,7 @@ add_test(NAME "Plot script writes the figures of a run and of a sweep, refuses b
 set_tests_properties("Plot script writes the figures of a run and of a sweep, refuses bad files, and is installed beside the binary"
                      PROPERTIES ENVIRONMENT "GRANUPRESS_BIN=$<TARGET_FILE:granupress>" SKIP_RETURN_CODE 77)
 # SIGTERM / SIGINT write a checkpoint and resume to identical results; kill -9 leaves readable files.
-add_test(NAME "Signals stop a run with a checkpoint that resumes to identical results; kill -9 leaves readable results"
+add_test(NAME "Signals stop a run, or a sweep's runs, with a checkpoint that resumes to identical results; kill -9 leaves readable results"
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/core/test_interrupt.sh $<TARGET_FILE:granupress>)
 # results.h5 (SWMR), series.csv and snapshots.xdmf read while the run appends to them.
 add_test(NAME "A run's results, series and snapshots can be read while it writes them, and only grow"
@@ -61,7 +61,7 @@ add_test(NAME "A run's results, series and snapshots can be read while it writes
 add_test(NAME "Identical runs write identical files; results record the scene, version and the settings used"
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/core/test_determinism.sh $<TARGET_FILE:granupress>)
 # The scripts exit 77 when the Python lacks h5py, numpy or matplotlib: reported as skipped.
-set_tests_properties("Signals stop a run with a checkpoint that resumes to identical results; kill -9 leaves readable results"
+set_tests_properties("Signals stop a run, or a sweep's runs, with a checkpoint that resumes to identical results; kill -9 leaves readable results"
                      "Identical runs write identical files; results record the scene, version and the settings used"
                      "A run's results, series and snapshots can be read while it writes them, and only grow"
                      PROPERTIES SKIP_RETURN_CODE 77)

@@ -191,7 +191,12 @@ int main(int argc, char** argv) {
   try {
     if (*plot) return gp::run_plot_script(plot_file, plot_out);
     if (*render) return gp::run_render_script(render_dir, rdo);
-    if (*sweep) return gp::run_sweep(gp::read_sweep(sweep_file), so, std::cout);  // exit code 1 when a run failed
+    if (*sweep) {
+      // SIGINT / SIGTERM: each run under way writes its checkpoint (resume it with granupress
+      // resume DIR/run_<k>); the workers inherit the handlers.
+      gp::install_stop_signals();
+      return gp::run_sweep(gp::read_sweep(sweep_file), so, std::cout);  // exit code 1 when a run failed
+    }
     if (*run || *check) {
       const gp::SceneSpec spec = gp::read_scene(scene);
       gp::BuiltScene b = gp::build_scene(spec, gp::make_scene_controller(spec));

@@ -487,6 +487,8 @@ extern "C" void on_stop_signal(int sig) {
 
 }  // namespace
 
+int stop_signal_received() { return g_stop_signal; }
+
 void install_stop_signals() {
   struct sigaction sa {};
   sa.sa_handler = on_stop_signal;

@@ -53,6 +53,8 @@ inline constexpr int kExitStoppedAtStep = 4;
 // SIGINT and SIGTERM ask a running scene to write a checkpoint and results, then stop; a second
 // signal kills at once (the files of the last flush stay whole).
 void install_stop_signals();
+// The stop signal received since then (0: none): a sweep's worker starts no further run after one.
+int stop_signal_received();
 
 struct RunOutcome {
   int exit_code = 0;

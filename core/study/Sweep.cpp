@@ -295,7 +295,7 @@ int run_forked(const SweepSpec& s, const SweepOptions& opt, std::ostream& out) {
   std::vector<std::string> missing(n, "no outcome written");
   if (P == 1) {
     omp_set_num_threads(s.threads_per_run);
-    for (std::size_t k = 0; k < n; ++k) run_and_record(s, k, dir, out);
+    for (std::size_t k = 0; k < n && !stop_signal_received(); ++k) run_and_record(s, k, dir, out);
   } else {
     // fork() before this process enters any OpenMP region: the workers start their own thread pools.
     out.flush();
@@ -307,7 +307,9 @@ int run_forked(const SweepSpec& s, const SweepOptions& opt, std::ostream& out) {
         int rc = 0;
         try {
           omp_set_num_threads(s.threads_per_run);
-          for (std::size_t k = std::size_t(w); k < n; k += std::size_t(P)) run_and_record(s, k, dir, out);
+          // A stop signal (inherited handlers, install_stop_signals) checkpoints the run under way; no
+          // further run starts.
+          for (std::size_t k = std::size_t(w); k < n && !stop_signal_received(); k += std::size_t(P)) run_and_record(s, k, dir, out);
         } catch (...) {
           rc = 1;
         }

@@ -3,6 +3,7 @@
 #  1. SIGTERM and SIGINT during a run: exit 143 / 130, the message says how to resume, a checkpoint and
 #     a readable results.h5 (summary "interrupted") are left; `granupress resume` finishes the run, and
 #     its series.csv is byte-identical to that of the run left alone.
+#  3. (below 2.) SIGTERM during a sweep: every run under way writes its checkpoint and resumes.
 #  2. kill -9 at random moments (flushing every 0.02 s, a snapshot every few steps): results.h5 opens
 #     (in SWMR mode while the run was writing it, core/io/LiveSeriesFile.hpp; as any file once it had
 #     ended), every series has the same length (one rows x columns dataset in the live file) and the
@@ -39,6 +40,23 @@ PY
 }
 interrupt TERM 143
 interrupt INT 130
+
+# 3. SIGTERM to a sweep of two runs on two worker processes: each run under way writes its
+#    checkpoint (the workers inherit the handlers), the sweep reports them stopped, and each resumes
+#    to the end.
+printf '{"base_scene": "%s", "parameters": [{"path": "/moisture/value_percent", "values": [1.5, 12.5]}], "combine": "zip", "threads_per_run": 1}\n' \
+  "$scene" > "$tmp/sweep.json"
+"$bin" sweep "$tmp/sweep.json" --out "$tmp/sweep" --processes 2 > "$tmp/sweep.log" 2>&1 &
+spid=$!
+for _ in $(seq 1 200); do [ -s "$tmp/sweep/run_0/series.csv" ] && [ -s "$tmp/sweep/run_1/series.csv" ] && break; sleep 0.05; done
+sleep 1
+pkill -TERM -P "$spid"  # the workers, as a terminal's Ctrl-C reaches the whole group
+wait "$spid"
+grep -q "exit code 143" "$tmp/sweep.log" || fail "sweep: the runs were not reported stopped by the signal"
+for k in 0 1; do
+  [ -f "$tmp/sweep/run_$k/checkpoint.h5" ] || fail "sweep: run $k left no checkpoint"
+  "$bin" resume "$tmp/sweep/run_$k" --quiet > "$tmp/resume_sweep_$k.log" 2>&1 || fail "sweep: run $k did not resume to its end"
+done
 
 # kill -9: a scene that flushes and snapshots often, so that kills land inside writes.
 "$py" - "$scene" "$tmp/often.json" "$here/../../core/io" <<'PY'
