@@ -106,7 +106,7 @@ double DiePressingScene::stress(const System& s) const { return s.walls[punch_].
 PoreWater DiePressingScene::pore_water(const System& s) const {
   PoreWater pw;
   pw.bulk_modulus = d_.water_bulk_modulus;
-  pw.water_volume = d_.pore_water != DiePressingSpec::PoreWaterModel::None ? s.water_mass / d_.water_density : 0.0;
+  pw.water_volume = has_pore_water() ? s.water_mass / d_.water_density : 0.0;
   pw.solid_volume = s.solid_volume;
   return pw;
 }
@@ -284,7 +284,7 @@ bool DiePressingScene::after_step(System& s) {
         }
         const double u = pore_pressure(s);
         if (u > max_pore_pressure_) max_pore_pressure_ = u;
-        if (std::isnan(strain_saturated_) && d_.pore_water != DiePressingSpec::PoreWaterModel::None &&
+        if (std::isnan(strain_saturated_) && has_pore_water() &&
             pore_water(s).saturation(confined_volume(s)) >= 1)
           strain_saturated_ = e;
         if (drained()) drain(s);

@@ -64,6 +64,7 @@ class DiePressingScene final : public SceneController {
   double water_at_start_ = 0;
   bool undrained() const { return d_.pore_water == DiePressingSpec::PoreWaterModel::Undrained; }
   bool drained() const { return d_.pore_water == DiePressingSpec::PoreWaterModel::Drained; }
+  bool has_pore_water() const { return d_.pore_water != DiePressingSpec::PoreWaterModel::None; }
   void drain(System& s);
 };
 

@@ -223,10 +223,13 @@ TEST_CASE("Every scene type of the registry has a test that resumes it bit for b
     REQUIRE(in);
     std::stringstream ss;
     ss << in.rdbuf();
-    // The named test exists there, as a TEST_CASE.
+    // The named text is part of a TEST_CASE's name: inside the string literal that follows
+    // TEST_CASE(" (no quote between the two), not a comment or another string.
     const std::string text = ss.str();
     const std::size_t at = text.find(it->second.test_case);
     REQUIRE(at != std::string::npos);
-    CHECK(text.rfind("TEST_CASE(\"", at) != std::string::npos);
+    const std::size_t tc = text.rfind("TEST_CASE(\"", at);
+    REQUIRE(tc != std::string::npos);
+    CHECK(text.find('"', tc + 11) >= at);
   }
 }
