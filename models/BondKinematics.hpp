@@ -32,7 +32,7 @@ struct BondKinematics {
 inline BondKinematics bond_kinematics_rel(const Vec3& c, const Vec3& dv, const Vec3& ws, const Vec3& wr, double L0) {
   BondKinematics k;
   const double L = norm(c);
-  k.n = c / L;
+  k.n = c * (1 / L);
   k.half_c = c * 0.5;
   k.strain = (L - L0) / L0;
   // v_i + w_i x (c/2) - (v_j + w_j x (-c/2))
@@ -48,7 +48,8 @@ inline BondKinematics bond_kinematics(const Vec3& xi, const Vec3& xj, const Vec3
   return bond_kinematics_rel(xj - xi, vi - vj, wi + wj, wi - wj, L0);
 }
 
-// A 3x3 rotation, built once per bond and step and applied to all its stored vectors.
+// A 3x3 rotation (the generators turn granule templates with it; the bond test's oracle builds the
+// bond's turn and spin as one).
 struct Rotation {
   double m[3][3];
   Vec3 operator()(const Vec3& v) const {
@@ -79,41 +80,42 @@ inline void spin_cos_sin_taylor(double t, double& cs, double& sn) {
   sn = t * (1 - t2 * (1.0 / 6 - t2 * (1.0 / 120 - t2 * (1.0 / 5040))));
 }
 
-// The bond's turn from direction a to b (smallest rotation), followed by a spin about b by the angle
-// with cosine cs and sine sn. Branch-free (the bond batch runs it in vector lanes): for a parallel to
-// b, or a = 0, the turn is the identity (cosine 1, the sine and axis vanish).
-inline Rotation bond_rotation_cs(const Vec3& a, const Vec3& b, double cs, double sn) {
-  const Vec3 axis = cross(a, b);
-  const double s = norm(axis), c = dot(a, b);
-  const bool none = s < 1e-300;
-  const Rotation turn = Rotation::about(axis / (none ? 1.0 : s), none ? 1.0 : c, none ? 0.0 : s);
-  return turn.then(Rotation::about(b, cs, sn));
-}
-
-inline Rotation bond_rotation(const Vec3& a, const Vec3& b, double t) {
-  double cs, sn;
+// cos and sin of a bond's spin in one step: the Taylor series below the limit (every lane of the
+// vectorised batch), libm above it (the scalar path only).
+inline void spin_cos_sin(double t, double& cs, double& sn) {
   if (std::abs(t) < kSpinTaylorLimit) {
     spin_cos_sin_taylor(t, cs, sn);
   } else {
     cs = std::cos(t);
     sn = std::sin(t);
   }
-  return bond_rotation_cs(a, b, cs, sn);
+}
+
+// A bond's stored shear, torsion and bending vectors carried from its old axis a onto its new axis n
+// (both unit): the smallest rotation R from a to n, then the spin about n by the angle with cosine cs
+// and sine sn, and put back exactly in (shear, bending) or along (torsion) the new frame. One
+// definition for the scalar kernel and the batch's lanes.
+//  - Rodrigues' formula with the unnormalised axis u = a x n, c = a . n:
+//    R v = c v + u x v + u (u . v) / (1 + c), which needs no square root and stays finite as n -> a
+//    (R = identity there; |u|^2 / (1 + c) = 1 - c stays below 2 as n -> -a).
+//  - Because R a = n, n . (R v) = a . v: the torsion becomes n (a . v), and the part of R v normal to
+//    the bond is R v - n (a . v), which the spin about n keeps normal to it.
+// Called only once a has been set (the first step keeps the vectors as they are).
+inline void carry_bond_vectors(const Vec3& a, const Vec3& n, double cs, double sn, Vec3& tang, Vec3& tors, Vec3& bend) {
+  const Vec3 u = cross(a, n);
+  // A bond flipped end over end in one step (only when two particles pass through each other): the
+  // turn's axis is undefined; f = 0 turns the normal vectors by half a turn about a (R v = -v).
+  const double c = dot(a, n), f = 1 + c > 1e-12 ? 1 / (1 + c) : 0.0;
+  const auto turn_normal = [&](const Vec3& v) {
+    const Vec3 r = v * c + cross(u, v) + u * (dot(u, v) * f) - n * dot(a, v);
+    return r * cs + cross(n, r) * sn;
+  };
+  tang = turn_normal(tang);
+  bend = turn_normal(bend);
+  tors = n * dot(a, tors);
 }
 
 // Rotates v about unit axis n by angle t.
-// A bond's stored shear, torsion and bending vectors carried by `rot` onto its new axis n, then put
-// back exactly in (shear, bending) or along (torsion) that frame against round-off. One definition
-// for the scalar kernel and the batch's lanes.
-inline void carry_bond_vectors(const Rotation& rot, const Vec3& n, Vec3& tang, Vec3& tors, Vec3& bend) {
-  tang = rot(tang);
-  tors = rot(tors);
-  bend = rot(bend);
-  tang -= n * dot(tang, n);
-  bend -= n * dot(bend, n);
-  tors = n * dot(tors, n);
-}
-
 inline Vec3 rotate_about(const Vec3& v, const Vec3& n, double t) {
   const double c = std::cos(t), s = std::sin(t);
   return v * c + cross(n, v) * s + n * (dot(n, v) * (1 - c));

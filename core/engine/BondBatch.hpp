@@ -1,13 +1,26 @@
-// BondBatch: intact bonds gathered into a fixed-size structure-of-arrays batch, so that the whole
-// bond update (kinematics, the rotation of the stored vectors with the bond, the bond model) runs as
-// one vectorised loop over many bonds; the bond kernel then scatters the new state and the forces.
-// Each lane does what the scalar update does, the same operations in the same order (equal to
-// round-off: the compiler may fuse multiply-adds differently in vector code), with one exception
-// handled by the caller: a lane whose spin in one step reaches 1e-2 rad needs cos and
-// sin (no vector form here) and is flagged `slow` for the scalar path to redo.
+// BondBatch: the bond update of a contiguous range of bonds as three short vectorised loops, the
+// bonds' own state read and written where it lies in the BondList (nothing copied into a batch and
+// out again):
+//  1. the pairs' motion, gathered through the bonds' indices, and the kinematics, kept in the
+//     batch's structure of arrays (in L1);
+//  2. the stored vectors carried onto the new bond axis;
+//  3. the bond model, the new state in place, the forces and torques on the two ends.
+// In one long loop too many values were live at once and GCC spilled most of them to the stack.
+// Each lane does what the scalar update does (BondKernel's update_scalar), the
+// same operations in the same order (equal to round-off: the compiler may fuse multiply-adds
+// differently in vector code).
+//  - A bond broken before this step carries nothing (its force is zero) and keeps its state: a
+//    bitwise blend, which the optimiser cannot turn into the conditional store that would end the
+//    vectorisation.
+//  - The caller must not pass a range holding a lane whose spin in one step reaches 1e-2 rad
+//    (has_fast_spin): it needs cos and sin (no vector form here), and the scalar path does it.
 #pragma once
+#include <bit>
 #include <cmath>
+#include <cstdint>
 
+#include "core/engine/Bonds.hpp"
+#include "core/engine/Particles.hpp"
 #include "core/math/Vec3.hpp"
 #include "models/BondKinematics.hpp"
 #include "models/BondMaterial.hpp"
@@ -36,84 +49,131 @@ inline BondMaterialData lane_material(const BondMaterialData& m) {
   return p;
 }
 
-struct BondBatch {
-  static constexpr int kSize = 128;  // 37 arrays of 128 doubles: about 38 KB, within L1
-  int n = 0;
-  alignas(64) int bond[kSize], mat[kSize];
-  // inputs: relative geometry and motion of the pair (bond_kinematics_rel), the bond's geometry
-  alignas(64) double cx[kSize], cy[kSize], cz[kSize], dvx[kSize], dvy[kSize], dvz[kSize];
-  alignas(64) double wsx[kSize], wsy[kSize], wsz[kSize], wrx[kSize], wry[kSize], wrz[kSize];
-  alignas(64) double diameter[kSize], length0[kSize];
-  // state, updated in place: normal at the last step, tangential displacement, torsion and bending
-  // moments, plastic strain
-  alignas(64) double nx[kSize], ny[kSize], nz[kSize], tx[kSize], ty[kSize], tz[kSize];
-  alignas(64) double qx[kSize], qy[kSize], qz[kSize], bx[kSize], by[kSize], bz[kSize], plastic[kSize];
-  // outputs
-  alignas(64) double fx[kSize], fy[kSize], fz[kSize], tix[kSize], tiy[kSize], tiz[kSize];
-  alignas(64) double tjx[kSize], tjy[kSize], tjz[kSize];
-  alignas(64) unsigned char yielded[kSize], broken[kSize], slow[kSize];
+// Bitwise choice between two doubles under an all-ones or all-zeros mask: a select the optimiser
+// does not turn back into a conditional store (which would end the loop's vectorisation).
+inline double blend(std::uint64_t keep, double a, double b) {
+  return std::bit_cast<double>((std::bit_cast<std::uint64_t>(a) & keep) | (std::bit_cast<std::uint64_t>(b) & ~keep));
+}
+inline Vec3 blend(std::uint64_t keep, const Vec3& a, const Vec3& b) {
+  return {blend(keep, a.x, b.x), blend(keep, a.y, b.y), blend(keep, a.z, b.z)};
+}
 
-  inline void push(int k, int m, const Vec3& c, const Vec3& dv, const Vec3& ws, const Vec3& wr, double d, double L0,
-                   const Vec3& normal, const Vec3& tang, const Vec3& tors, const Vec3& bend, double eps_p) {
-    bond[n] = k; mat[n] = m;
-    cx[n] = c.x; cy[n] = c.y; cz[n] = c.z; dvx[n] = dv.x; dvy[n] = dv.y; dvz[n] = dv.z;
-    wsx[n] = ws.x; wsy[n] = ws.y; wsz[n] = ws.z; wrx[n] = wr.x; wry[n] = wr.y; wrz[n] = wr.z;
-    diameter[n] = d; length0[n] = L0;
-    nx[n] = normal.x; ny[n] = normal.y; nz[n] = normal.z; tx[n] = tang.x; ty[n] = tang.y; tz[n] = tang.z;
-    qx[n] = tors.x; qy[n] = tors.y; qz[n] = tors.z; bx[n] = bend.x; by[n] = bend.y; bz[n] = bend.z;
-    plastic[n] = eps_p;
-    ++n;
+// A Vec3 stored component by component (GCC 12 does not vectorise the aggregate copy).
+inline void put(Vec3& to, const Vec3& v) { to.x = v.x; to.y = v.y; to.z = v.z; }
+
+// Where one range's update writes the forces and torques on each bond's two particles (indexed by
+// bond; zero for a broken bond).
+struct BondBatchOut {
+  Vec3 *__restrict force, *__restrict torque_i, *__restrict torque_j;
+};
+
+struct BondBatch {
+  static constexpr int kSize = 256;  // bonds per range (the unit of work that goes scalar for a fast spin)
+
+  // Whether a bond of [k0, k1) spins by kSpinTaylorLimit or more in one step about its axis (the
+  // test the lanes would make: half the summed spin along the current bond direction).
+  static inline bool has_fast_spin(const BondList& bl, const Particles& p, double dt, int k0, int k1) {
+    for (int k = k0; k < k1; ++k) {
+      const int i = bl.i[k], j = bl.j[k];
+      const Vec3 c = p.x[j] - p.x[i];
+      if (std::abs(0.5 * dot(p.w[i] + p.w[j], c * (1 / norm(c))) * dt) >= kSpinTaylorLimit) return true;
+    }
+    return false;
   }
 
-  // The update of every lane, as BondKernel's scalar path does it (core/engine/BondKernel.cpp).
+  // The kinematics of one range, structure of arrays (pass 1 writes them, pass 2 reads them): two
+  // short loops keep far fewer values live than one long one.
+  alignas(64) double nx[kSize], ny[kSize], nz[kSize], hx[kSize], hy[kSize], hz[kSize], strain[kSize];
+  alignas(64) double vtx[kSize], vty[kSize], vtz[kSize], wnx[kSize], wny[kSize], wnz[kSize];
+  alignas(64) double wtx[kSize], wty[kSize], wtz[kSize], spin[kSize];
+  // the stored vectors carried onto the new axis (pass 2 writes them, pass 3 reads them)
+  alignas(64) double tx[kSize], ty[kSize], tz[kSize], qx[kSize], qy[kSize], qz[kSize], bx[kSize], by[kSize], bz[kSize];
+
+  // Updates bonds [k0, k1) in place; returns how many broke in this step.
   template <class Model>
-  inline void evaluate(const BondMaterialData* __restrict materials, double dt) {
-    // Local restrict pointers: the lanes' arrays do not alias (as ContactBatch::evaluate).
-    const int* __restrict m_ = mat;
-    const double *__restrict cx_ = cx, *__restrict cy_ = cy, *__restrict cz_ = cz, *__restrict dvx_ = dvx,
-                 *__restrict dvy_ = dvy, *__restrict dvz_ = dvz, *__restrict wsx_ = wsx, *__restrict wsy_ = wsy,
-                 *__restrict wsz_ = wsz, *__restrict wrx_ = wrx, *__restrict wry_ = wry, *__restrict wrz_ = wrz,
-                 *__restrict d_ = diameter, *__restrict L0_ = length0;
-    double *__restrict nx_ = nx, *__restrict ny_ = ny, *__restrict nz_ = nz, *__restrict tx_ = tx, *__restrict ty_ = ty,
-           *__restrict tz_ = tz, *__restrict qx_ = qx, *__restrict qy_ = qy, *__restrict qz_ = qz, *__restrict bx_ = bx,
-           *__restrict by_ = by, *__restrict bz_ = bz, *__restrict pl_ = plastic, *__restrict fx_ = fx,
-           *__restrict fy_ = fy, *__restrict fz_ = fz, *__restrict tix_ = tix, *__restrict tiy_ = tiy,
-           *__restrict tiz_ = tiz, *__restrict tjx_ = tjx, *__restrict tjy_ = tjy, *__restrict tjz_ = tjz;
-    unsigned char *__restrict y_ = yielded, *__restrict br_ = broken, *__restrict sl_ = slow;
-    const int count = n;
+  [[gnu::flatten]] inline int evaluate(BondList& bl, const Particles& p, const BondMaterialData* __restrict materials,
+                                       double dt, int k0, int k1, const BondBatchOut& out) {
+    const int n = k1 - k0;
+    const int *__restrict bi = bl.i.data() + k0, *__restrict bj = bl.j.data() + k0, *__restrict bm = bl.material.data() + k0;
+    const Vec3 *__restrict x = p.x.data(), *__restrict v = p.v.data(), *__restrict w = p.w.data();
+    const double *__restrict diam = bl.diameter.data() + k0, *__restrict len0 = bl.length0.data() + k0;
+    Vec3 *__restrict nrm = bl.normal.data() + k0, *__restrict tan_ = bl.tangential.data() + k0,
+         *__restrict tor = bl.torsion.data() + k0, *__restrict ben = bl.bending.data() + k0;
+    double* __restrict pls = bl.plastic_strain.data() + k0;
+    unsigned char *__restrict brk = bl.broken.data() + k0, *__restrict yld = bl.yielded.data() + k0;
+    Vec3 *__restrict F = out.force + k0, *__restrict Ti = out.torque_i + k0, *__restrict Tj = out.torque_j + k0;
+    double *__restrict nx_ = nx, *__restrict ny_ = ny, *__restrict nz_ = nz, *__restrict hx_ = hx, *__restrict hy_ = hy,
+           *__restrict hz_ = hz, *__restrict st_ = strain, *__restrict vtx_ = vtx, *__restrict vty_ = vty,
+           *__restrict vtz_ = vtz, *__restrict wnx_ = wnx, *__restrict wny_ = wny, *__restrict wnz_ = wnz,
+           *__restrict wtx_ = wtx, *__restrict wty_ = wty, *__restrict wtz_ = wtz, *__restrict sp_ = spin, *__restrict tx_ = tx,
+           *__restrict ty_ = ty, *__restrict tz_ = tz, *__restrict qx_ = qx, *__restrict qy_ = qy, *__restrict qz_ = qz,
+           *__restrict bx_ = bx, *__restrict by_ = by, *__restrict bz_ = bz;
+    // Pass 1: the pairs' motion, gathered through the bonds' indices, and the kinematics.
 #pragma GCC ivdep
-    for (int l = 0; l < count; ++l) {
-      const Vec3 ws{wsx_[l], wsy_[l], wsz_[l]};
-      const BondKinematics kin = bond_kinematics_rel({cx_[l], cy_[l], cz_[l]}, {dvx_[l], dvy_[l], dvz_[l]}, ws,
-                                                     {wrx_[l], wry_[l], wrz_[l]}, L0_[l]);
-      const Vec3 a{nx_[l], ny_[l], nz_[l]};
-      Vec3 tang{tx_[l], ty_[l], tz_[l]}, tors{qx_[l], qy_[l], qz_[l]}, bend{bx_[l], by_[l], bz_[l]};
-      // Carry the stored vectors along with the bond (only once it has a previous direction).
-      const double spin = 0.5 * dot(ws, kin.n) * dt;
-      sl_[l] = std::abs(spin) >= kSpinTaylorLimit;
+    for (int l = 0; l < n; ++l) {
+      const int i = bi[l], j = bj[l];
+      const Vec3 ws = w[i] + w[j];
+      const BondKinematics kin = bond_kinematics_rel(x[j] - x[i], v[i] - v[j], ws, w[i] - w[j], len0[l]);
+      nx_[l] = kin.n.x; ny_[l] = kin.n.y; nz_[l] = kin.n.z;
+      hx_[l] = kin.half_c.x; hy_[l] = kin.half_c.y; hz_[l] = kin.half_c.z;
+      st_[l] = kin.strain;
+      vtx_[l] = kin.vt.x; vty_[l] = kin.vt.y; vtz_[l] = kin.vt.z;
+      wnx_[l] = kin.wn.x; wny_[l] = kin.wn.y; wnz_[l] = kin.wn.z;
+      wtx_[l] = kin.wt.x; wty_[l] = kin.wt.y; wtz_[l] = kin.wt.z;
+      sp_[l] = 0.5 * dot(ws, kin.n) * dt;
+    }
+    // Pass 2: the stored vectors carried with the bond (only once it has a previous direction).
+#pragma GCC ivdep
+    for (int l = 0; l < n; ++l) {
+      const Vec3 a = nrm[l], nn{nx_[l], ny_[l], nz_[l]};
+      Vec3 tang = tan_[l], tors = tor[l], bend = ben[l];
       double cs, sn;
-      spin_cos_sin_taylor(spin, cs, sn);
-      const Rotation rot = bond_rotation_cs(a, kin.n, cs, sn);
+      spin_cos_sin_taylor(sp_[l], cs, sn);
       Vec3 t2 = tang, q2 = tors, b2 = bend;
-      carry_bond_vectors(rot, kin.n, t2, q2, b2);
+      carry_bond_vectors(a, nn, cs, sn, t2, q2, b2);
       const bool turn = norm2(a) > 0;
       tang = select(turn, t2, tang);
       tors = select(turn, q2, tors);
       bend = select(turn, b2, bend);
-      double eps_p = pl_[l];
-      const BondGeometry g = BondGeometry::of(d_[l], L0_[l]);
-      const BondResult r = Model::update(lane_material(materials[m_[l]]), g, kin, BondState{tang, tors, bend, eps_p}, dt);
-      nx_[l] = kin.n.x; ny_[l] = kin.n.y; nz_[l] = kin.n.z;
       tx_[l] = tang.x; ty_[l] = tang.y; tz_[l] = tang.z;
       qx_[l] = tors.x; qy_[l] = tors.y; qz_[l] = tors.z;
       bx_[l] = bend.x; by_[l] = bend.y; bz_[l] = bend.z;
-      pl_[l] = eps_p;
-      fx_[l] = r.force_i.x; fy_[l] = r.force_i.y; fz_[l] = r.force_i.z;
-      tix_[l] = r.torque_i.x; tiy_[l] = r.torque_i.y; tiz_[l] = r.torque_i.z;
-      tjx_[l] = r.torque_j.x; tjy_[l] = r.torque_j.y; tjz_[l] = r.torque_j.z;
-      y_[l] = r.yielded;
-      br_[l] = r.broken;
     }
+    // Pass 3: the bond model, and the new state in place (a broken bond's stays as it was).
+    int broken_now = 0;
+#pragma GCC ivdep
+    for (int l = 0; l < n; ++l) {
+      BondKinematics kin;
+      kin.n = {nx_[l], ny_[l], nz_[l]};
+      kin.half_c = {hx_[l], hy_[l], hz_[l]};
+      kin.strain = st_[l];
+      kin.vt = {vtx_[l], vty_[l], vtz_[l]};
+      kin.wn = {wnx_[l], wny_[l], wnz_[l]};
+      kin.wt = {wtx_[l], wty_[l], wtz_[l]};
+      Vec3 tang{tx_[l], ty_[l], tz_[l]}, tors{qx_[l], qy_[l], qz_[l]}, bend{bx_[l], by_[l], bz_[l]};
+      const double p0 = pls[l];
+      double eps_p = p0;
+      const BondGeometry g = BondGeometry::of(diam[l], len0[l]);
+      const BondResult r = Model::update(lane_material(materials[bm[l]]), g, kin, BondState{tang, tors, bend, eps_p}, dt);
+      const unsigned char was_broken = brk[l];
+      const std::uint64_t frozen = -std::uint64_t(was_broken != 0);
+      put(nrm[l], blend(frozen, nrm[l], kin.n));
+      put(tan_[l], blend(frozen, tan_[l], tang));
+      put(tor[l], blend(frozen, tor[l], tors));
+      put(ben[l], blend(frozen, ben[l], bend));
+      pls[l] = blend(frozen, p0, eps_p);
+      yld[l] |= r.yielded & !was_broken;
+      const bool breaks = r.broken & !was_broken;
+      brk[l] = was_broken | breaks;
+      broken_now += breaks;
+      // A broken bond carries nothing from now on; the pair becomes an ordinary contact at once (the
+      // contact loop checks the flag every step).
+      const bool zero = was_broken | breaks;
+      put(F[l], select(zero, Vec3{}, r.force_i));
+      put(Ti[l], select(zero, Vec3{}, r.torque_i));
+      put(Tj[l], select(zero, Vec3{}, r.torque_j));
+    }
+    return broken_now;
   }
 };
 

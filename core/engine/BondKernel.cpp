@@ -15,9 +15,9 @@ void BondIndex::build(const BondList& b, std::size_t n) {
   offset.assign(n + 1, 0);
   for (std::size_t k = 0; k < b.size(); ++k) { offset[b.i[k] + 1]++; offset[b.j[k] + 1]++; }
   for (std::size_t p = 0; p < n; ++p) offset[p + 1] += offset[p];
-  bond.resize(offset[n]);
+  entry.resize(offset[n]);
   std::vector<int> fill(offset.begin(), offset.end() - 1);
-  for (std::size_t k = 0; k < b.size(); ++k) { bond[fill[b.i[k]]++] = int(k); bond[fill[b.j[k]]++] = int(k); }
+  for (std::size_t k = 0; k < b.size(); ++k) { entry[fill[b.i[k]]++] = int(2 * k); entry[fill[b.j[k]]++] = int(2 * k + 1); }
 }
 
 namespace {
@@ -39,51 +39,35 @@ class BondKernelImpl final : public BondKernel {
     force_.resize(nb);
     ti_.resize(nb);
     tj_.resize(nb);
-    if (int(batches_.size()) < omp_get_max_threads()) batches_.resize(omp_get_max_threads());
     params_.assign(s.bond_materials.begin(), s.bond_materials.end());
     const BondMaterialData* materials = params_.data();
+    const BondBatchOut out{force_.data(), ti_.data(), tj_.data()};
+    // No bond can spin faster about its axis than its faster particle: with every |w| dt below the
+    // Taylor limit no range needs the check.
+    double w2max = 0;
+#pragma omp parallel for reduction(max : w2max) schedule(static)
+    for (int q = 0; q < int(p.size()); ++q) w2max = std::max(w2max, norm2(p.w[q]));
+    const bool any_fast = std::sqrt(w2max) * dt >= kSpinTaylorLimit;
     int broken_now = 0;
-    // Bonds in chunks of one batch: gather the intact ones, update them in one vectorised loop
-    // (core/engine/BondBatch.hpp), scatter the new state and the forces into each bond's own slot.
+    // Bonds in ranges of one batch, each updated in place by one vectorised loop
+    // (core/engine/BondBatch.hpp), or by the scalar path where a bond spins 1e-2 rad or more in one
+    // step (cos and sin).
+    if (int(batches_.size()) < omp_get_max_threads()) batches_.resize(omp_get_max_threads());
 #pragma omp parallel reduction(+ : broken_now)
     {
-      BondBatch& batch = batches_[omp_get_thread_num()];
+    BondBatch& batch = batches_[omp_get_thread_num()];
 #pragma omp for schedule(static)
-      for (int k0 = 0; k0 < nb; k0 += BondBatch::kSize) {
-        const int k1 = std::min(nb, k0 + BondBatch::kSize);
-        batch.n = 0;
-        for (int k = k0; k < k1; ++k) {
-          if (b.broken[k]) { force_[k] = ti_[k] = tj_[k] = Vec3{}; continue; }
-          const int i = b.i[k], j = b.j[k];
-          batch.push(k, b.material[k], p.x[j] - p.x[i], p.v[i] - p.v[j], p.w[i] + p.w[j], p.w[i] - p.w[j], b.diameter[k],
-                     b.length0[k], b.normal[k], b.tangential[k], b.torsion[k], b.bending[k], b.plastic_strain[k]);
-        }
-        batch.evaluate<Model>(materials, dt);
-        for (int l = 0; l < batch.n; ++l) {
-          const int k = batch.bond[l];
-          if (batch.slow[l]) {  // a spin of 1e-2 rad or more in one step: cos and sin, in the scalar path
-            broken_now += update_scalar(s, k, dt);
-            continue;
-          }
-          b.normal[k] = {batch.nx[l], batch.ny[l], batch.nz[l]};
-          b.tangential[k] = {batch.tx[l], batch.ty[l], batch.tz[l]};
-          b.torsion[k] = {batch.qx[l], batch.qy[l], batch.qz[l]};
-          b.bending[k] = {batch.bx[l], batch.by[l], batch.bz[l]};
-          b.plastic_strain[k] = batch.plastic[l];
-          if (batch.yielded[l]) b.yielded[k] = 1;
-          if (batch.broken[l]) {
-            // A broken bond carries nothing from now on; the pair becomes an ordinary contact at once
-            // (the contact loop checks the flag every step).
-            b.broken[k] = 1;
-            ++broken_now;
-            force_[k] = ti_[k] = tj_[k] = Vec3{};
-            continue;
-          }
-          force_[k] = {batch.fx[l], batch.fy[l], batch.fz[l]};
-          ti_[k] = {batch.tix[l], batch.tiy[l], batch.tiz[l]};
-          tj_[k] = {batch.tjx[l], batch.tjy[l], batch.tjz[l]};
-        }
+    for (int k0 = 0; k0 < nb; k0 += BondBatch::kSize) {
+      const int k1 = std::min(nb, k0 + BondBatch::kSize);
+      if (!any_fast || !BondBatch::has_fast_spin(b, p, dt, k0, k1)) {
+        broken_now += batch.evaluate<Model>(b, p, materials, dt, k0, k1, out);
+        continue;
       }
+      for (int k = k0; k < k1; ++k) {
+        if (b.broken[k]) force_[k] = ti_[k] = tj_[k] = Vec3{};
+        else broken_now += update_scalar(s, k, dt);
+      }
+    }
     }
     s.bonds_broken += broken_now;
     const int n = int(p.size());
@@ -91,9 +75,9 @@ class BondKernelImpl final : public BondKernel {
     for (int q = 0; q < n; ++q) {
       Vec3 f{}, t{};
       for (int m = index_.offset[q]; m < index_.offset[q + 1]; ++m) {
-        const int k = index_.bond[m];
-        if (b.i[k] == q) { f += force_[k]; t += ti_[k]; }
-        else { f -= force_[k]; t += tj_[k]; }
+        const int e = index_.entry[m], k = e >> 1;
+        if (e & 1) { f -= force_[k]; t += tj_[k]; }
+        else { f += force_[k]; t += ti_[k]; }
       }
       p.f[q] += f;
       p.t[q] += t;
@@ -110,8 +94,9 @@ class BondKernelImpl final : public BondKernel {
     // mean spin of the two particles about the bond axis.
     if (norm2(b.normal[k]) > 0) {
       const Vec3 a = b.normal[k];
-      const double spin = 0.5 * dot(p.w[i] + p.w[j], kin.n) * dt;
-      carry_bond_vectors(bond_rotation(a, kin.n, spin), kin.n, b.tangential[k], b.torsion[k], b.bending[k]);
+      double cs, sn;
+      spin_cos_sin(0.5 * dot(p.w[i] + p.w[j], kin.n) * dt, cs, sn);
+      carry_bond_vectors(a, kin.n, cs, sn, b.tangential[k], b.torsion[k], b.bending[k]);
     }
     b.normal[k] = kin.n;
     const BondGeometry g = BondGeometry::of(b.diameter[k], b.length0[k]);
@@ -150,7 +135,7 @@ class BondKernelImpl final : public BondKernel {
  private:
   BondIndex index_;
   std::vector<Vec3> force_, ti_, tj_;
-  std::vector<BondBatch> batches_;  // one per thread
+  std::vector<BondBatch> batches_;  // one per thread: the kinematics of its current range
   std::vector<BondMaterialData> params_;  // the scene's bond materials without their names
 };
 

@@ -27,7 +27,9 @@ std::unique_ptr<BondKernel> make_bond_kernel(const std::string& model);
 
 // Per-particle lists of bonds (CSR), rebuilt when the particle order or the bond list changes.
 struct BondIndex {
-  std::vector<int> offset, bond;  // bonds of particle p: bond[offset[p] .. offset[p+1])
+  // bonds of particle p: entry[offset[p] .. offset[p+1]), each 2 k for bond k's particle i and
+  // 2 k + 1 for its particle j (the side read without looking up the bond's ends)
+  std::vector<int> offset, entry;
   void build(const BondList& b, std::size_t nparticles);
 };
 

@@ -144,6 +144,21 @@ void drop_bonds_of_removed(BondList& b, const std::vector<int>& inv) {
   });
 }
 
+// Bonds in the order of their first particle, then their second: the bond loop then walks the
+// particles (sorted in space) nearly in order, and the bonds of one particle lie together. Nothing
+// keeps a bond's number across a rebuild (the pair list's bond marks are made after the sort).
+void sort_bonds(BondList& b) {
+  const std::size_t nb = b.size();
+  std::vector<int> order(nb);
+  for (std::size_t k = 0; k < nb; ++k) order[k] = int(k);
+  std::sort(order.begin(), order.end(), [&](int u, int v) { return b.i[u] < b.i[v] || (b.i[u] == b.i[v] && b.j[u] < b.j[v]); });
+  b.for_each_array([&](const char*, auto& a) {
+    auto sorted = a;
+    for (std::size_t k = 0; k < nb; ++k) sorted[k] = a[order[k]];
+    a.swap(sorted);
+  });
+}
+
 // Puts old particle order[k] into slot k (particles not in order are dropped, with their pairs,
 // bonds and wall contacts), and renumbers pair, bond and wall histories to match. A swapped pair
 // flips the sign of its history (it is stored as "i relative to j").
@@ -197,6 +212,7 @@ void reorder_particles(System& s, const std::vector<int>& order) {
     b.i[k] = a;
     b.j[k] = c;
   }
+  sort_bonds(b);
   s.bonds_changed = true;
 
   // Clump members in the new numbering (remove_particles takes whole clumps out).

@@ -440,6 +440,15 @@ TEST_CASE("With contacts between bonded particles off, a bonded pair exchanges n
 }
 
 namespace {
+// The bond's turn from direction a to b (smallest rotation, its axis normalised), then the spin t about
+// b, as one rotation matrix: the oracle's own form of what carry_bond_vectors does.
+Rotation oracle_bond_rotation(const Vec3& a, const Vec3& b, double t) {
+  const Vec3 axis = cross(a, b);
+  const double s = norm(axis), c = dot(a, b);
+  const Rotation turn = s < 1e-300 ? Rotation::about(Vec3{1, 0, 0}, 1.0, 0.0) : Rotation::about(axis / s, c, s);
+  return turn.then(Rotation::about(b, std::cos(t), std::sin(t)));
+}
+
 // The scalar bond update written out once more, independently of the kernel's batch: the oracle of
 // the test below (kinematics, the rotation of the stored vectors with the bond, then the model).
 template <class Model>
@@ -452,7 +461,7 @@ void reference_update(System& s, std::vector<Vec3>& f, std::vector<Vec3>& t) {
     const int i = b.i[k], j = b.j[k];
     const BondKinematics kin = bond_kinematics(s.p.x[i], s.p.x[j], s.p.v[i], s.p.v[j], s.p.w[i], s.p.w[j], b.length0[k]);
     if (norm2(b.normal[k]) > 0) {
-      const Rotation rot = bond_rotation(b.normal[k], kin.n, 0.5 * dot(s.p.w[i] + s.p.w[j], kin.n) * s.dt);
+      const Rotation rot = oracle_bond_rotation(b.normal[k], kin.n, 0.5 * dot(s.p.w[i] + s.p.w[j], kin.n) * s.dt);
       b.tangential[k] = rot(b.tangential[k]);
       b.torsion[k] = rot(b.torsion[k]);
       b.bending[k] = rot(b.bending[k]);
