@@ -13,9 +13,11 @@ constexpr double kBondPi = std::numbers::pi;
 
 struct BondGeometry {
   double d, A, I, J, L0;  // diameter, area pi d^2/4, I = pi d^4/64, J = 2 I, initial length
+  double inv_L0;          // 1 / L0 (the stiffnesses E A/L0, G A/L0, G J/L0, E I/L0 multiply by it)
+  double W;               // section modulus 2 I / d = pi d^3/32: the outer fibre's bending stress is |Mb| / W
   static BondGeometry of(double d, double L0) {
     const double A = kBondPi * d * d / 4, I = kBondPi * d * d * d * d / 64;
-    return {d, A, I, 2 * I, L0};
+    return {d, A, I, 2 * I, L0, 1 / L0, kBondPi * d * d * d / 32};
   }
 };
 

@@ -43,7 +43,7 @@ struct BondIncrements {
 };
 inline BondIncrements elastic_increments(const BondMaterialData& p, const BondGeometry& g, const BondKinematics& k, double dt) {
   const double G = p.shear();
-  return {k.vt * dt, k.wn * -(dt * G * g.J / g.L0), k.wt * -(dt * p.young * g.I / g.L0)};
+  return {k.vt * dt, k.wn * -(dt * G * g.J * g.inv_L0), k.wt * -(dt * p.young * g.I * g.inv_L0)};
 }
 
 namespace bond_detail {
@@ -53,7 +53,7 @@ inline Vec3 shear_and_moments(const BondMaterialData& p, const BondGeometry& g, 
   s.tangential += d.tangential;
   s.torsion += d.torsion;
   s.bending += d.bending;
-  return s.tangential * (-p.shear() * g.A / g.L0);
+  return s.tangential * (-p.shear() * g.A * g.inv_L0);
 }
 inline void finish(BondResult& r, const BondKinematics& k, const Vec3& fn, const Vec3& ft, const BondState& s) {
   r.force_i = fn + ft;
@@ -92,9 +92,9 @@ struct ElasticPlasticBond {
     // Normal: elastic trial stress, then return to the yield surface (perfect plasticity). Written
     // without branches (selects), so that the bond batch's loop vectorises.
     const double sy_t = p.yield_strength, sy_c = p.compression_yield_ratio * p.yield_strength;
-    const double trial = p.young * (k.strain - s.plastic_strain);
+    const double trial = p.young * (k.strain - s.plastic_strain), inv_E = 1 / p.young;
     const bool yield_t = trial > sy_t, yield_c = trial < -sy_c;
-    s.plastic_strain = yield_t ? k.strain - sy_t / p.young : (yield_c ? k.strain + sy_c / p.young : s.plastic_strain);
+    s.plastic_strain = yield_t ? k.strain - sy_t * inv_E : (yield_c ? k.strain + sy_c * inv_E : s.plastic_strain);
     const double sigma = yield_t ? sy_t : (yield_c ? -sy_c : trial);
     const Vec3 fn = k.n * (sigma * g.A);
     Vec3 ft = bond_detail::shear_and_moments(p, g, k, s, dt);
@@ -107,8 +107,8 @@ struct ElasticPlasticBond {
     // Bending and torsion: perfectly plastic moments, capped where the outer fibre (at d/2) reaches
     // its yield stress, the same return as the tangential one. An infinite yield gives an infinite
     // cap, which nothing exceeds: the elastic moments of the paper's bond.
-    const bool bent = cap_moment(s.bending, p.bending_yield * 2 * g.I / g.d);
-    const bool twisted = cap_moment(s.torsion, p.torsion_yield * 2 * g.J / g.d);
+    const bool bent = cap_moment(s.bending, p.bending_yield * g.W);        // 2 I / d
+    const bool twisted = cap_moment(s.torsion, p.torsion_yield * 2 * g.W);  // 2 J / d
     r.yielded = yield_t | yield_c | capped | bent | twisted;
     r.broken = (k.strain > p.fracture_strain_tension) | (k.strain < -p.fracture_strain_compression);
     bond_detail::finish(r, k, fn, ft, s);

@@ -61,14 +61,8 @@ inline Vec3 blend(std::uint64_t keep, const Vec3& a, const Vec3& b) {
 // A Vec3 stored component by component (GCC 12 does not vectorise the aggregate copy).
 inline void put(Vec3& to, const Vec3& v) { to.x = v.x; to.y = v.y; to.z = v.z; }
 
-// Where one range's update writes the forces and torques on each bond's two particles (indexed by
-// bond; zero for a broken bond).
-struct BondBatchOut {
-  Vec3 *__restrict force, *__restrict torque_i, *__restrict torque_j;
-};
-
 struct BondBatch {
-  static constexpr int kSize = 256;  // bonds per range (the unit of work that goes scalar for a fast spin)
+  static constexpr int kSize = 128;  // bonds per range: 35 arrays of 128 doubles, 35 KB, within L1
 
   // Whether a bond of [k0, k1) spins by kSpinTaylorLimit or more in one step about its axis (the
   // test the lanes would make: half the summed spin along the current bond direction).
@@ -88,11 +82,16 @@ struct BondBatch {
   alignas(64) double wtx[kSize], wty[kSize], wtz[kSize], spin[kSize];
   // the stored vectors carried onto the new axis (pass 2 writes them, pass 3 reads them)
   alignas(64) double tx[kSize], ty[kSize], tz[kSize], qx[kSize], qy[kSize], qz[kSize], bx[kSize], by[kSize], bz[kSize];
+  // the results: force on the first particle (on the second: the opposite), torques on both (zero for
+  // a broken bond), which the kernel adds onto the particles
+  alignas(64) double fx[kSize], fy[kSize], fz[kSize], tix[kSize], tiy[kSize], tiz[kSize];
+  alignas(64) double tjx[kSize], tjy[kSize], tjz[kSize];
 
   // Updates bonds [k0, k1) in place; returns how many broke in this step.
-  template <class Model>
+  // kOneMaterial: every bond has material 0 (most scenes), read once instead of gathered per lane.
+  template <class Model, bool kOneMaterial>
   [[gnu::flatten]] inline int evaluate(BondList& bl, const Particles& p, const BondMaterialData* __restrict materials,
-                                       double dt, int k0, int k1, const BondBatchOut& out) {
+                                       double dt, int k0, int k1) {
     const int n = k1 - k0;
     const int *__restrict bi = bl.i.data() + k0, *__restrict bj = bl.j.data() + k0, *__restrict bm = bl.material.data() + k0;
     const Vec3 *__restrict x = p.x.data(), *__restrict v = p.v.data(), *__restrict w = p.w.data();
@@ -101,13 +100,14 @@ struct BondBatch {
          *__restrict tor = bl.torsion.data() + k0, *__restrict ben = bl.bending.data() + k0;
     double* __restrict pls = bl.plastic_strain.data() + k0;
     unsigned char *__restrict brk = bl.broken.data() + k0, *__restrict yld = bl.yielded.data() + k0;
-    Vec3 *__restrict F = out.force + k0, *__restrict Ti = out.torque_i + k0, *__restrict Tj = out.torque_j + k0;
     double *__restrict nx_ = nx, *__restrict ny_ = ny, *__restrict nz_ = nz, *__restrict hx_ = hx, *__restrict hy_ = hy,
            *__restrict hz_ = hz, *__restrict st_ = strain, *__restrict vtx_ = vtx, *__restrict vty_ = vty,
            *__restrict vtz_ = vtz, *__restrict wnx_ = wnx, *__restrict wny_ = wny, *__restrict wnz_ = wnz,
            *__restrict wtx_ = wtx, *__restrict wty_ = wty, *__restrict wtz_ = wtz, *__restrict sp_ = spin, *__restrict tx_ = tx,
            *__restrict ty_ = ty, *__restrict tz_ = tz, *__restrict qx_ = qx, *__restrict qy_ = qy, *__restrict qz_ = qz,
-           *__restrict bx_ = bx, *__restrict by_ = by, *__restrict bz_ = bz;
+           *__restrict bx_ = bx, *__restrict by_ = by, *__restrict bz_ = bz, *__restrict fx_ = fx, *__restrict fy_ = fy,
+           *__restrict fz_ = fz, *__restrict tix_ = tix, *__restrict tiy_ = tiy, *__restrict tiz_ = tiz,
+           *__restrict tjx_ = tjx, *__restrict tjy_ = tjy, *__restrict tjz_ = tjz;
     // Pass 1: the pairs' motion, gathered through the bonds' indices, and the kinematics.
 #pragma GCC ivdep
     for (int l = 0; l < n; ++l) {
@@ -140,6 +140,7 @@ struct BondBatch {
       bx_[l] = bend.x; by_[l] = bend.y; bz_[l] = bend.z;
     }
     // Pass 3: the bond model, and the new state in place (a broken bond's stays as it was).
+    const BondMaterialData one = materials[0];
     int broken_now = 0;
 #pragma GCC ivdep
     for (int l = 0; l < n; ++l) {
@@ -154,7 +155,10 @@ struct BondBatch {
       const double p0 = pls[l];
       double eps_p = p0;
       const BondGeometry g = BondGeometry::of(diam[l], len0[l]);
-      const BondResult r = Model::update(lane_material(materials[bm[l]]), g, kin, BondState{tang, tors, bend, eps_p}, dt);
+      BondMaterialData mat;
+      if constexpr (kOneMaterial) mat = one;
+      else mat = lane_material(materials[bm[l]]);
+      const BondResult r = Model::update(mat, g, kin, BondState{tang, tors, bend, eps_p}, dt);
       const unsigned char was_broken = brk[l];
       const std::uint64_t frozen = -std::uint64_t(was_broken != 0);
       put(nrm[l], blend(frozen, nrm[l], kin.n));
@@ -169,9 +173,11 @@ struct BondBatch {
       // A broken bond carries nothing from now on; the pair becomes an ordinary contact at once (the
       // contact loop checks the flag every step).
       const bool zero = was_broken | breaks;
-      put(F[l], select(zero, Vec3{}, r.force_i));
-      put(Ti[l], select(zero, Vec3{}, r.torque_i));
-      put(Tj[l], select(zero, Vec3{}, r.torque_j));
+      const Vec3 f = select(zero, Vec3{}, r.force_i), ti = select(zero, Vec3{}, r.torque_i),
+                 tj = select(zero, Vec3{}, r.torque_j);
+      fx_[l] = f.x; fy_[l] = f.y; fz_[l] = f.z;
+      tix_[l] = ti.x; tiy_[l] = ti.y; tiz_[l] = ti.z;
+      tjx_[l] = tj.x; tjy_[l] = tj.y; tjz_[l] = tj.z;
     }
     return broken_now;
   }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 #include <omp.h>
 
@@ -10,15 +11,6 @@
 #include "models/ElasticPlasticBond.hpp"
 
 namespace gp {
-
-void BondIndex::build(const BondList& b, std::size_t n) {
-  offset.assign(n + 1, 0);
-  for (std::size_t k = 0; k < b.size(); ++k) { offset[b.i[k] + 1]++; offset[b.j[k] + 1]++; }
-  for (std::size_t p = 0; p < n; ++p) offset[p + 1] += offset[p];
-  entry.resize(offset[n]);
-  std::vector<int> fill(offset.begin(), offset.end() - 1);
-  for (std::size_t k = 0; k < b.size(); ++k) { entry[fill[b.i[k]]++] = int(2 * k); entry[fill[b.j[k]]++] = int(2 * k + 1); }
-}
 
 namespace {
 
@@ -31,63 +23,68 @@ class BondKernelImpl final : public BondKernel {
   void compute(System& s, const double dt) override {
     BondList& b = s.bonds;
     Particles& p = s.p;
-    const int nb = int(b.size());
-    if (s.bonds_changed) {
-      index_.build(b, p.size());
-      s.bonds_changed = false;
-    }
-    force_.resize(nb);
-    ti_.resize(nb);
-    tj_.resize(nb);
+    const int n = int(p.size());
+    const int nthreads = omp_get_max_threads();
     params_.assign(s.bond_materials.begin(), s.bond_materials.end());
     const BondMaterialData* materials = params_.data();
-    const BondBatchOut out{force_.data(), ti_.data(), tj_.data()};
+    const bool one_material = params_.size() == 1;  // bond materials are indices below their count
     // No bond can spin faster about its axis than its faster particle: with every |w| dt below the
     // Taylor limit no range needs the check.
     double w2max = 0;
 #pragma omp parallel for reduction(max : w2max) schedule(static)
-    for (int q = 0; q < int(p.size()); ++q) w2max = std::max(w2max, norm2(p.w[q]));
+    for (int q = 0; q < n; ++q) w2max = std::max(w2max, norm2(p.w[q]));
     const bool any_fast = std::sqrt(w2max) * dt >= kSpinTaylorLimit;
+    split(b, n, nthreads);
+    if (int(threads_.size()) < nthreads) threads_.resize(nthreads);
     int broken_now = 0;
-    // Bonds in ranges of one batch, each updated in place by one vectorised loop
-    // (core/engine/BondBatch.hpp), or by the scalar path where a bond spins 1e-2 rad or more in one
-    // step (cos and sin).
-    if (int(batches_.size()) < omp_get_max_threads()) batches_.resize(omp_get_max_threads());
-#pragma omp parallel reduction(+ : broken_now)
-    {
-    BondBatch& batch = batches_[omp_get_thread_num()];
-#pragma omp for schedule(static)
-    for (int k0 = 0; k0 < nb; k0 += BondBatch::kSize) {
-      const int k1 = std::min(nb, k0 + BondBatch::kSize);
-      if (!any_fast || !BondBatch::has_fast_spin(b, p, dt, k0, k1)) {
-        broken_now += batch.evaluate<Model>(b, p, materials, dt, k0, k1, out);
-        continue;
+    // Each thread updates its own run of bonds, in ranges of one batch (core/engine/BondBatch.hpp), or
+    // by the scalar path where a bond spins 1e-2 rad or more in one step (cos and sin), and adds the
+    // forces straight onto the particles it owns.
+#pragma omp parallel num_threads(nthreads) reduction(+ : broken_now)
+    // (A team smaller than asked for, as OMP_DYNAMIC allows, takes the runs in turn.)
+    for (int t = omp_get_thread_num(); t < nthreads; t += omp_get_num_threads()) {
+      PerThread& mine = threads_[t];
+      mine.deferred.clear();
+      const int own_lo = own_[t], own_hi = own_[t + 1];
+      BondBatch& batch = mine.batch;
+      for (int k0 = split_[t]; k0 < split_[t + 1]; k0 += BondBatch::kSize) {
+        const int k1 = std::min(split_[t + 1], k0 + BondBatch::kSize);
+        if (!any_fast || !BondBatch::has_fast_spin(b, p, dt, k0, k1)) {
+          broken_now += one_material ? batch.evaluate<Model, true>(b, p, materials, dt, k0, k1)
+                                     : batch.evaluate<Model, false>(b, p, materials, dt, k0, k1);
+        } else {
+          for (int k = k0; k < k1; ++k) broken_now += update_scalar(s, k, dt, batch, k - k0);
+        }
+        for (int k = k0; k < k1; ++k) {
+          const int l = k - k0;
+          const Vec3 f{batch.fx[l], batch.fy[l], batch.fz[l]};
+          const Vec3 ti{batch.tix[l], batch.tiy[l], batch.tiz[l]}, tj{batch.tjx[l], batch.tjy[l], batch.tjz[l]};
+          add(p, b.i[k], f, ti, own_lo, own_hi, mine.deferred);
+          add(p, b.j[k], -f, tj, own_lo, own_hi, mine.deferred);
+        }
       }
-      for (int k = k0; k < k1; ++k) {
-        if (b.broken[k]) force_[k] = ti_[k] = tj_[k] = Vec3{};
-        else broken_now += update_scalar(s, k, dt);
-      }
-    }
     }
     s.bonds_broken += broken_now;
-    const int n = int(p.size());
-#pragma omp parallel for schedule(static)
-    for (int q = 0; q < n; ++q) {
-      Vec3 f{}, t{};
-      for (int m = index_.offset[q]; m < index_.offset[q + 1]; ++m) {
-        const int e = index_.entry[m], k = e >> 1;
-        if (e & 1) { f -= force_[k]; t += tj_[k]; }
-        else { f += force_[k]; t += ti_[k]; }
+    // The ends that reached into another thread's particles, in thread order (the same sums for the
+    // same thread count).
+    for (int t = 0; t < nthreads; ++t)
+      for (const Deferred& d : threads_[t].deferred) {
+        p.f[d.particle] += d.force;
+        p.t[d.particle] += d.torque;
       }
-      p.f[q] += f;
-      p.t[q] += t;
-    }
   }
 
-  // One intact bond's update, the reference form of the batch's lanes; returns 1 if it broke.
-  int update_scalar(System& s, int k, const double dt) {
+  // One intact bond's update, the reference form of the batch's lanes, its forces and torques
+  // written into lane l of the batch; returns 1 if it broke.
+  int update_scalar(System& s, int k, const double dt, BondBatch& out, int l) {
     BondList& b = s.bonds;
     const Particles& p = s.p;
+    const auto put_lane = [&](const Vec3& f, const Vec3& ti, const Vec3& tj) {
+      out.fx[l] = f.x; out.fy[l] = f.y; out.fz[l] = f.z;
+      out.tix[l] = ti.x; out.tiy[l] = ti.y; out.tiz[l] = ti.z;
+      out.tjx[l] = tj.x; out.tjy[l] = tj.y; out.tjz[l] = tj.z;
+    };
+    if (b.broken[k]) { put_lane({}, {}, {}); return 0; }
     const int i = b.i[k], j = b.j[k];
     const BondKinematics kin = bond_kinematics(p.x[i], p.x[j], p.v[i], p.v[j], p.w[i], p.w[j], b.length0[k]);
     // Carry the stored vectors along with the bond: its turn since the last step, then the
@@ -105,12 +102,10 @@ class BondKernelImpl final : public BondKernel {
     if (r.yielded) b.yielded[k] = 1;
     if (r.broken) {
       b.broken[k] = 1;
-      force_[k] = ti_[k] = tj_[k] = Vec3{};
+      put_lane({}, {}, {});
       return 1;
     }
-    force_[k] = r.force_i;
-    ti_[k] = r.torque_i;
-    tj_[k] = r.torque_j;
+    put_lane(r.force_i, r.torque_i, r.torque_j);
     return 0;
   }
 
@@ -133,9 +128,45 @@ class BondKernelImpl final : public BondKernel {
   }
 
  private:
-  BondIndex index_;
-  std::vector<Vec3> force_, ti_, tj_;
-  std::vector<BondBatch> batches_;  // one per thread: the kinematics of its current range
+  struct Deferred {
+    int particle;
+    Vec3 force, torque;
+  };
+  struct PerThread {
+    BondBatch batch;                 // the kinematics and results of its current range
+    std::vector<Deferred> deferred;  // the ends of its bonds on particles another thread owns
+  };
+
+  // One contiguous run of bonds per thread, cut where a bond's first particle changes, and the
+  // particles each thread owns: from its first bond's first particle to the next thread's (bonds are
+  // sorted by their particles after every particle re-sort, core/engine/Integrator.cpp, so nearly
+  // every end falls inside; the boundaries are kept increasing, so whatever the order the owned
+  // ranges never overlap and the result is only slower).
+  void split(const BondList& b, int n, int nthreads) {
+    const int nb = int(b.size());
+    split_.assign(nthreads + 1, nb);
+    own_.assign(nthreads + 1, n);
+    split_[0] = 0;
+    own_[0] = 0;
+    for (int t = 1; t < nthreads; ++t) {
+      int k = int(std::int64_t(nb) * t / nthreads);
+      while (k > split_[t - 1] && k < nb && b.i[k - 1] == b.i[k]) --k;
+      split_[t] = std::max(k, split_[t - 1]);
+      own_[t] = std::max(own_[t - 1], split_[t] < nb ? b.i[split_[t]] : n);
+    }
+  }
+  static inline void add(Particles& p, int q, const Vec3& f, const Vec3& t, int own_lo, int own_hi,
+                         std::vector<Deferred>& deferred) {
+    if (q >= own_lo && q < own_hi) {
+      p.f[q] += f;
+      p.t[q] += t;
+    } else {
+      deferred.push_back({q, f, t});
+    }
+  }
+
+  std::vector<PerThread> threads_;
+  std::vector<int> split_, own_;
   std::vector<BondMaterialData> params_;  // the scene's bond materials without their names
 };
 

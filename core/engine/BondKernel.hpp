@@ -1,7 +1,8 @@
 // BondKernel: forces of all intact solid bonds for one bond model, added to the particle forces
-// after the contact pass. Each bond writes its own slot (no races); each particle then gathers the
-// slots of its bonds in a fixed order (results independent of the thread count). A scene without
-// bonds creates no bond kernel and runs no bond code.
+// after the contact pass. Each thread updates one contiguous run of bonds and adds their forces
+// straight onto the particles it owns; the few ends on another thread's particles are added after, in
+// thread order (the same result for the same thread count; between thread counts, round-off). A scene
+// without bonds creates no bond kernel and runs no bond code.
 #pragma once
 #include <memory>
 #include <string>
@@ -24,14 +25,6 @@ class BondKernel {
 
 // model: a name of the bond-law registry (models/BondLaws.hpp); returns nullptr for an unknown name.
 std::unique_ptr<BondKernel> make_bond_kernel(const std::string& model);
-
-// Per-particle lists of bonds (CSR), rebuilt when the particle order or the bond list changes.
-struct BondIndex {
-  // bonds of particle p: entry[offset[p] .. offset[p+1]), each 2 k for bond k's particle i and
-  // 2 k + 1 for its particle j (the side read without looking up the bond's ends)
-  std::vector<int> offset, entry;
-  void build(const BondList& b, std::size_t nparticles);
-};
 
 // Stable time-step estimates of the bonds (models/README.md, "Time step"): 2 / omega_max, with omega_max
 // bounded by Gershgorin's theorem on the mass-weighted stiffness matrix, row by row:

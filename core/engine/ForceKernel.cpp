@@ -131,7 +131,10 @@ class ContactForceKernel final : public ForceKernel {
           bool skip = dist2 >= rsum * rsum;
           if constexpr (HasBonds) skip = skip || (pair_bond[k] >= 0 && !bond_broken[pair_bond[k]]);
           if (skip) {
-            if (st[k].xi.x != 0 || st[k].xi.y != 0 || st[k].xi.z != 0 || Rolling::kActive || kPlastic) st[k] = ContactState{};
+            // Forget a separated pair's history; one with none is left alone (no store per pair and step).
+            if (st[k].xi.x != 0 || st[k].xi.y != 0 || st[k].xi.z != 0 || st[k].mr.x != 0 || st[k].mr.y != 0 || st[k].mr.z != 0 ||
+                st[k].dmax != 0)
+              st[k] = ContactState{};
             if (slot[k] >= 0) { cf[slot[k]] = Vec3{}; ct[slot[k]] = Vec3{}; }
             continue;
           }

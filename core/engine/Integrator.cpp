@@ -213,7 +213,6 @@ void reorder_particles(System& s, const std::vector<int>& order) {
     b.j[k] = c;
   }
   sort_bonds(b);
-  s.bonds_changed = true;
 
   // Clump members in the new numbering (remove_particles takes whole clumps out).
   ClumpList& cl = s.clumps;

@@ -28,7 +28,6 @@ struct System {
   // bonded pair whose spheres overlap gets the ordinary contact force as well as the bond's. Off,
   // an intact bond replaces the contact (the pair passes through each other once the bond yields).
   bool contact_between_bonded = true;
-  bool bonds_changed = true;  // particle order or bond list changed: the bond index must be rebuilt
   long bonds_broken = 0;
 
   PairList pairs;

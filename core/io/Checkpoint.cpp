@@ -319,7 +319,6 @@ void restore_state(const std::string& path, System& s) {
       set_wall(s.walls[w], h5::read_dataset(f, name + "/state"), labels, path, format);
     }
     update_wall_partners(s.walls);  // where a shear cell's other ring now is
-    s.bonds_changed = true;  // the bond kernel's per-particle index is rebuilt from the restored bonds
   }
 }
 
