@@ -78,11 +78,12 @@ struct GoodState {
 
 CostModel estimated_cost(int threads) {
   // Measured with `granupress bench` on the 2-core development machine (see tests/benchmarks/README.md):
-  // 8e6 particle-steps/s and 1.2e7 bond-updates/s on one thread; two threads 1.6 and 1.9 times that.
+  // 8e6 particle-steps/s and 3e7 bond-updates/s on one thread (the bond kernel of 2026-12-25: 2.0e7
+  // out of cache, 3.6e7 in cache); two threads 1.6 times that.
   CostModel c;
   const double more = std::max(1.0, threads / 2.0);
   c.particle_steps_per_s = threads <= 1 ? 8e6 : 8e6 * 1.6 * more;
-  c.bond_updates_per_s = threads <= 1 ? 1.2e7 : 1.2e7 * 1.9 * more;
+  c.bond_updates_per_s = threads <= 1 ? 3e7 : 3e7 * 1.6 * more;
   return c;
 }
 

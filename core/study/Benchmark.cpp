@@ -104,21 +104,18 @@ void settle_bed(System& s, long n, std::ostream& out) {
 
 // The bytes one bond update must move between memory and the core with the bond kernel as written
 // (core/engine/BondKernel.cpp, core/engine/BondBatch.hpp), each array element counted once per pass
-// as in STREAM (no write-allocate): the bond loop reads the bond's geometry and state, writes its
-// state in place and three scratch vectors (the forces and torques on its ends; the batch's own
-// kinematics stay in L1 and are not counted); the gather loop reads the scratch vectors and two bond
-// index entries; the particle arrays (x, v, w read; f, t read and written; the index offsets; the
-// benchmark's own x += v dt) are shared by about ten bonds each and counted once per particle.
+// as in STREAM (no write-allocate): the bond loop reads the bond's geometry and state and writes its
+// state in place (the batch's kinematics and results stay in L1 and are not counted); the particle
+// arrays (x, v, w read; f, t read and written as the forces are added; the benchmark's own
+// x += v dt) are shared by about ten bond ends each and counted once per particle.
 double bond_update_bytes(const System& s) {
   const BondList& b = s.bonds;
   const double vec = sizeof(Vec3), dbl = sizeof(double), idx = sizeof(int), flag = sizeof(unsigned char);
   const double bond_read = 2 * idx + 2 * dbl + idx + 2 * flag  // i, j, diameter, length0, material, broken, yielded
                            + 4 * vec + dbl;                    // normal, tangential, torsion, bending, plastic strain
   const double bond_write = 4 * vec + dbl + 2 * flag;
-  const double scratch = 3 * vec /* written */ + 3 * vec /* read back */;
-  const double gather = 2 * idx /* BondIndex::entry */;
-  const double per_particle = 3 * vec + 2 * 2 * vec + idx + 3 * vec;
-  return bond_read + bond_write + scratch + gather + per_particle * double(s.p.size()) / double(b.size());
+  const double per_particle = 3 * vec + 2 * 2 * vec + 3 * vec;
+  return bond_read + bond_write + per_particle * double(s.p.size()) / double(b.size());
 }
 
 // One set of bonds timed with each thread count; `steps` bond loops per repeat.
