@@ -351,19 +351,37 @@ void rebuild_neighbors(System& s) {
 }
 
 void step(System& s, ForceKernel& kernel, BondKernel* bonds) {
+  // Wall-clock marks between the phases (omp_get_wtime: tens of ns, against steps of 0.1-100 ms).
+  PhaseTimes& pt = s.times;
+  double t0 = omp_get_wtime();
   double maxd2 = kick_drift(s);
   if (s.clumps.size()) maxd2 = std::max(maxd2, clumps_kick_drift(s));
   move_walls(s);
+  double t1 = omp_get_wtime();
+  pt.integration += t1 - t0;
   const double half = 0.5 * s.search.skin;
-  if (std::sqrt(maxd2) + s.wall_travel > half) rebuild_neighbors(s);
+  if (std::sqrt(maxd2) + s.wall_travel > half) {
+    rebuild_neighbors(s);
+    t0 = omp_get_wtime();
+    pt.neighbours += t0 - t1;
+    t1 = t0;
+  }
   kernel.compute(s);
-  if (bonds) bonds->compute(s);
+  t0 = omp_get_wtime();
+  pt.contacts += t0 - t1;
+  if (bonds) {
+    bonds->compute(s);
+    t1 = omp_get_wtime();
+    pt.bonds += t1 - t0;
+    t0 = t1;
+  }
   if (s.planar) constrain_to_plane(s);
   kick(s);
   if (s.clumps.size()) clumps_kick(s);
   s.time += s.dt;
   s.step++;
   advance_wall_stages(s);
+  pt.integration += omp_get_wtime() - t0;
 }
 
 double kinetic_energy(const System& s) {

@@ -7,6 +7,7 @@
 #include "core/engine/Clumps.hpp"
 #include "core/engine/NeighborList.hpp"
 #include "core/engine/Particles.hpp"
+#include "core/engine/PhaseTimes.hpp"
 #include "core/engine/Wall.hpp"
 #include "models/BondMaterial.hpp"
 #include "models/Material.hpp"
@@ -29,6 +30,8 @@ struct System {
   // an intact bond replaces the contact (the pair passes through each other once the bond yields).
   bool contact_between_bonded = true;
   long bonds_broken = 0;
+
+  PhaseTimes times;  // wall seconds per phase of the step loop (not saved in checkpoints)
 
   PairList pairs;
   std::vector<WallContactList> wall_contacts;  // one per wall

@@ -503,8 +503,39 @@ void install_stop_signals() {
 namespace {
 
 // The end of a finished run: the scene's summary and the run's own figures, into /summary and the log.
+// This session's step loop: its wall time and steps (the phases' shares are of that time).
+struct LoopTiming {
+  double seconds = 0;
+  long steps = 0;
+};
+
+// "time per step 0.87 ms ...: contacts 35 %, bonds 45 %, ..." for the summary, and the same figures
+// into /run_info (before the summary closes the file).
+std::string report_phase_times(const PhaseTimes& t, const LoopTiming& loop, Results& res) {
+  if (loop.steps <= 0 || loop.seconds <= 0) return "";
+  const std::pair<const char*, double> phases[] = {{"contacts", t.contacts},         {"bonds", t.bonds},
+                                                   {"integration", t.integration},   {"neighbour search", t.neighbours},
+                                                   {"output", t.output},             {"monitor", t.monitor},
+                                                   {"other", loop.seconds - t.total()}};
+  std::ostringstream o;
+  o << "  time per step " << std::setprecision(3) << 1e3 * loop.seconds / double(loop.steps) << " ms over this session's "
+    << loop.steps << " steps:";
+  res.run_info("time_per_step_s", loop.seconds / double(loop.steps));
+  bool first = true;
+  for (const auto& [name, sec] : phases) {
+    if (std::string(name) == "bonds" && sec == 0) continue;  // no bonds in the scene
+    o << (first ? " " : ", ") << name << " " << std::setprecision(1) << std::fixed << 100 * std::max(sec, 0.0) / loop.seconds
+      << std::defaultfloat << " %";
+    first = false;
+    std::string key = std::string("time_share_") + name;
+    for (char& ch : key) if (ch == ' ') ch = '_';
+    res.run_info(key, std::max(sec, 0.0) / loop.seconds);
+  }
+  return o.str() + "\n";
+}
+
 void finish_run(const SceneSpec& spec, BuiltScene& b, Results& res, const RunLoopState& L, const RunOptions& opt,
-                RunOutcome& outcome, std::ostream& log) {
+                RunOutcome& outcome, const LoopTiming& loop, std::ostream& log) {
   const System& s = b.sys;
   const SceneController& c = *b.controller;
   std::map<std::string, double> values{{"steps", double(s.step)}, {"time_step_s", s.dt},
@@ -533,6 +564,7 @@ void finish_run(const SceneSpec& spec, BuiltScene& b, Results& res, const RunLoo
   if (opt.max_overlap >= 0) res.run_info("max_overlap_override", opt.max_overlap);
   res.run_info("state_bytes", double(memory_use(s, b.kernel->scratch_bytes()).total()));
   res.run_info("peak_resident_bytes", double(peak_resident_bytes()));
+  const std::string phase_line = report_phase_times(s.times, loop, res);
   res.summary(values, text);
   values["wall_time_s"] = outcome.wall_seconds;
   outcome.summary = values;
@@ -546,6 +578,7 @@ void finish_run(const SceneSpec& spec, BuiltScene& b, Results& res, const RunLoo
   log << "  " << s.p.size() << " particles, " << s.step << " steps of " << s.dt << " s, " << s.search.rebuilds
       << " neighbour rebuilds, run time " << hms(outcome.wall_seconds) << " (" << std::setprecision(4) << outcome.wall_seconds
       << " s)" << (L.resumes ? ", over " + std::to_string(L.resumes + 1) + " sessions" : "") << "\n";
+  log << phase_line;
   log << "  memory: " << memory_line(s, b.kernel->scratch_bytes()) << "; peak resident " << std::setprecision(4)
       << double(peak_resident_bytes()) / 1e6 << " MB\n";
   log << "  results: " << res.h5_path() << ", " << res.dir() << "/series.csv, " << res.dir() << "/snapshots.xdmf\n";
@@ -671,6 +704,9 @@ RunOutcome run_scene(const SceneSpec& spec, BuiltScene& b, const RunOptions& opt
           << o.between << "; the contacts hold " << L.e_el0 << " J of elastic energy, released as speed in the first steps\n";
   }
 
+  s.times = PhaseTimes{};
+  const long loop_step0 = s.step;
+  const double loop_t0 = elapsed();
   bool done = false;
   while (!done) {
     step(s, k, bk);
@@ -689,7 +725,12 @@ RunOutcome run_scene(const SceneSpec& spec, BuiltScene& b, const RunOptions& opt
     const bool snap_due = s.time >= L.next_snap && !done;
     const bool full_check = s.step % spec.monitor_every == 0 || done || stop_now;
     if (full_check || row_due || snap_due) {
-      if (const std::string why = monitor.check(s, L, full_check); !why.empty()) {
+      std::string why;
+      {
+        const PhaseTimer timer(s.times.monitor);
+        why = monitor.check(s, L, full_check);
+      }
+      if (!why.empty()) {
         fail(why);
         return outcome.wall_seconds = total_wall(), outcome;
       }
@@ -701,6 +742,7 @@ RunOutcome run_scene(const SceneSpec& spec, BuiltScene& b, const RunOptions& opt
       good.step = s.step;
     }
 
+    const PhaseTimer output_timer(s.times.output);  // rows, snapshots, progress, checkpoints
     if (row_due) {
       c.row(s, row);
       spec.extra_series.append(s, row);
@@ -743,7 +785,7 @@ RunOutcome run_scene(const SceneSpec& spec, BuiltScene& b, const RunOptions& opt
   }
   res.snapshot(s.time, s.p, "final", &s.bonds);
   outcome.wall_seconds = total_wall();
-  finish_run(spec, b, res, L, opt, outcome, log);
+  finish_run(spec, b, res, L, opt, outcome, LoopTiming{elapsed() - loop_t0, s.step - loop_step0}, log);
   // Finished: a checkpoint of this run is no longer needed (it can be as large as the state).
   std::error_code ec;
   std::filesystem::remove(ckpt_path, ec);
