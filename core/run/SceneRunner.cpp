@@ -736,6 +736,7 @@ RunOutcome run_scene(const SceneSpec& spec, BuiltScene& b, const RunOptions& opt
       }
     }
     if (full_check) {  // the last good state and checkpoints come from fully checked states only
+      const PhaseTimer timer(s.times.monitor);
       checked = true;
       good.p = s.p;
       good.time = s.time;
@@ -774,8 +775,11 @@ RunOutcome run_scene(const SceneSpec& spec, BuiltScene& b, const RunOptions& opt
       outcome.exit_code = signal_now ? 128 + signal_now : kExitStoppedAtStep;
       outcome.wall_seconds = total_wall();
       outcome.diagnosis = signal_now ? "stopped by signal " + std::to_string(signal_now) : "stopped at step " + std::to_string(s.step) + " as asked";
+      const std::string phase_line = report_phase_times(s.times, LoopTiming{elapsed() - loop_t0, s.step - loop_step0}, res);
       res.summary({{"interrupted", 1}, {"interrupted_at_step", double(s.step)}, {"interrupted_at_time_s", s.time}},
                   {{"resume", "granupress resume " + opt.out_dir}});
+      log << phase_line << "  memory: " << memory_line(s, b.kernel->scratch_bytes()) << "; peak resident " << std::setprecision(4)
+          << double(peak_resident_bytes()) / 1e6 << " MB\n";
       outcome.columns = res.columns();
       outcome.rows = res.rows();
       log << "\n" << outcome.diagnosis << " at t = " << s.time << " s; checkpoint " << ckpt_path << "\n"
