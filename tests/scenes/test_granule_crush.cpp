@@ -17,19 +17,25 @@
 
 using namespace gp;
 
-TEST_CASE("A granule crush stopped half-way and resumed gives the uninterrupted run's series bit for bit",
-          "[scene][crush][checkpoint]") {
-  omp_set_num_threads(1);
+namespace {
+// The shipped porcelain granule coarse-grained to 60 primaries, crushed by `displacement`.
+SceneSpec small_crush(double displacement, const json& output) {
   std::ifstream in("scenes/granule/crush.json");
   REQUIRE(in);
   json j = json::parse(in);
-  // The shipped porcelain granule coarse-grained to 60 primaries, crushed by 50 um: about 25,000
-  // steps, with bonds breaking in the second half.
   j["particles"]["granule"]["target_count"] = 60;
-  j["crush"]["max_displacement_m"] = 5e-5;
-  j["output"] = {{"series_interval_s", 2e-6}};
+  j["crush"]["max_displacement_m"] = displacement;
+  if (!output.is_null()) j["output"] = output;
   // Includes are resolved relative to the file, so the text keeps the shipped scene's folder.
-  const SceneSpec spec = read_scene_text(j.dump(), "scenes/granule/crush_small.json");
+  return read_scene_text(j.dump(), "scenes/granule/crush_small.json");
+}
+}  // namespace
+
+TEST_CASE("A granule crush stopped half-way and resumed gives the uninterrupted run's series bit for bit",
+          "[scene][crush][checkpoint]") {
+  omp_set_num_threads(1);
+  // Crushed by 50 um: about 25,000 steps, with bonds breaking in the second half.
+  const SceneSpec spec = small_crush(5e-5, {{"series_interval_s", 2e-6}});
   BuiltScene b = build_scene(spec, make_scene_controller(spec));
   const RunOutcome whole = test::run_quietly(spec, b, (std::filesystem::temp_directory_path() / "gp_crush_whole").string());
   REQUIRE(whole.summary.at("bonds_broken") > 0);
@@ -39,12 +45,7 @@ TEST_CASE("A granule crush stopped half-way and resumed gives the uninterrupted 
 
 TEST_CASE("A run's summary says where its time went: each phase's share, adding up to the whole", "[scene][crush][timing]") {
   omp_set_num_threads(1);
-  std::ifstream in("scenes/granule/crush.json");
-  REQUIRE(in);
-  json j = json::parse(in);
-  j["particles"]["granule"]["target_count"] = 60;
-  j["crush"]["max_displacement_m"] = 1e-5;
-  const SceneSpec spec = read_scene_text(j.dump(), "scenes/granule/crush_small.json");
+  const SceneSpec spec = small_crush(1e-5, nullptr);
   BuiltScene b = build_scene(spec, make_scene_controller(spec));
   RunOptions opt;
   opt.out_dir = (std::filesystem::temp_directory_path() / "gp_crush_timing").string();
