@@ -770,12 +770,13 @@ RunOutcome run_scene(const SceneSpec& spec, BuiltScene& b, const RunOptions& opt
       res.flush();
     }
     // Checkpoints at the end of a step that passed the monitor: a resumed run starts with the next step.
+    const double loop_end = elapsed();  // a stopped run's timing leaves out its final checkpoint
     if (checked && (stop_now || (opt.checkpoint_every_s > 0 && now - last_checkpoint >= opt.checkpoint_every_s))) save_checkpoint();
     if (stop_now) {
       outcome.exit_code = signal_now ? 128 + signal_now : kExitStoppedAtStep;
       outcome.wall_seconds = total_wall();
       outcome.diagnosis = signal_now ? "stopped by signal " + std::to_string(signal_now) : "stopped at step " + std::to_string(s.step) + " as asked";
-      const std::string phase_line = report_phase_times(s.times, LoopTiming{elapsed() - loop_t0, s.step - loop_step0}, res);
+      const std::string phase_line = report_phase_times(s.times, LoopTiming{loop_end - loop_t0, s.step - loop_step0}, res);
       res.summary({{"interrupted", 1}, {"interrupted_at_step", double(s.step)}, {"interrupted_at_time_s", s.time}},
                   {{"resume", "granupress resume " + opt.out_dir}});
       log << phase_line << "  memory: " << memory_line(s, b.kernel->scratch_bytes()) << "; peak resident " << std::setprecision(4)
