@@ -15,7 +15,7 @@ targets=("$@")
 [ ${#targets[@]} -eq 0 ] && targets=(915 3660 14630)
 root=$(cd "$(dirname "$0")/../.." && pwd)
 work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
+trap 'rm -rf "$work"; rm -f "$root"/scenes/porcelain/.bonded_scaling_*.json' EXIT
 for t in "${targets[@]}"; do
   python3 - "$root/scenes/porcelain/paper_scale.json" "$work/scene_$t.json" "$t" <<'PY'
 import json, sys
