@@ -164,9 +164,29 @@ CalibrationSpec read_calibration(const std::string& path) {
     m.moisture_percent = c.number("moisture_percent", 0, 99, 0);
     m.weight = c.number("weight", 0, 1e6, 1, true);
     c.object("summary", true);  // read below: its keys are the run's summary keys, any of them
+    if (c.has("set")) c.object("set");  // read below: its keys are JSON pointers into the base scene
     c.finish();
     const json& values = j["targets"][t]["summary"];
     const std::string at = c.path() + "/summary";
+    if (j["targets"][t].contains("set")) {
+      const json& set = j["targets"][t]["set"];
+      if (!set.is_object() || set.empty())
+        d.error(c.path() + "/set", "found " + set.dump() + "; allowed: an object of JSON pointers into the base scene and their values, "
+                                   "e.g. {\"/particles/granule_bed/seed\": 2}");
+      else
+        for (const auto& [ptr, v] : set.items()) {
+          try {
+            const json::json_pointer p(ptr);
+            const std::string why = !s.base.is_object() ? "" : p.empty() ? "the whole scene" : pointer_problem(s.base, s.base_file, p);
+            if (!why.empty()) d.error(c.path() + "/set", "\"" + ptr + "\": " + why + "; allowed: a pointer to a value of the base scene");
+            else if (ptr == "/moisture/value_percent")
+              d.error(c.path() + "/set", "\"" + ptr + "\": give the target's moisture as \"moisture_percent\"");
+            else m.set.push_back({ptr, v});
+          } catch (const json::exception&) {
+            d.error(c.path() + "/set", "\"" + ptr + "\" is not a JSON pointer; allowed: e.g. \"/particles/granule_bed/seed\"");
+          }
+        }
+    }
     if (values.is_object() && values.empty())
       d.error(at, "found {}; allowed: measured values by summary key, e.g. {\"green_density_wet_after_unloading_kg_m3\": 1747}");
     if (values.is_object())
@@ -352,12 +372,26 @@ class Calibrator {
     for (const MeasuredPoint& t : s_.targets) moistures.push_back({t.has_moisture, t.moisture_percent});
     const bool moisture = std::any_of(moistures.begin(), moistures.end(), [](const auto& m) { return m.first; });
     if (moisture) sw.parameters.push_back({"/moisture/value_percent", {}});
+    // The pointers some target's "set" changes: one more column each; the other runs keep the base's value.
+    std::vector<std::string> set_paths;
+    for (const MeasuredPoint& t : s_.targets)
+      for (const auto& [ptr, v] : t.set)
+        if (std::find(set_paths.begin(), set_paths.end(), ptr) == set_paths.end()) set_paths.push_back(ptr);
+    for (const std::string& ptr : set_paths) sw.parameters.push_back({ptr, {}});
     for (const auto& x : points)
-      for (const auto& [has, percent] : moistures) {
+      for (std::size_t c = 0; c < moistures.size(); ++c) {
+        const auto& [has, percent] = moistures[c];
         std::vector<json> run;
         for (std::size_t p = 0; p < s_.parameters.size(); ++p)
           for (std::size_t q = 0; q < s_.parameters[p].paths.size(); ++q) run.push_back(x[p]);
         if (moisture) run.push_back(has ? percent : s_.base.value("/moisture/value_percent"_json_pointer, 0.0));
+        for (const std::string& ptr : set_paths) {
+          json v = s_.base.at(json::json_pointer(ptr));
+          if (c >= s_.curves.size())
+            for (const auto& [tp, tv] : s_.targets[c - s_.curves.size()].set)
+              if (tp == ptr) v = tv;
+          run.push_back(v);
+        }
         sw.runs.push_back(run);
       }
     for (std::size_t q = 0; q < sw.parameters.size(); ++q)
@@ -643,8 +677,13 @@ int run_calibration(const CalibrationSpec& s, const CalibrationOptions& o, std::
       tj["measured"][m.keys[q]] = m.values[q];
       if (be && t < be->target_values.size()) tj["simulated"][m.keys[q]] = be->target_values[t][q];
     }
+    std::string set_text;
+    for (const auto& [ptr, v] : m.set) {
+      tj["set"][ptr] = v;
+      set_text += ", " + ptr + " = " + v.dump();
+    }
     j["targets"].push_back(tj);
-    out << "target " << t << " (w = " << fmt(tj["moisture_percent"].get<double>()) << " %):";
+    out << "target " << t << " (w = " << fmt(tj["moisture_percent"].get<double>()) << " %" << set_text << "):";
     for (std::size_t q = 0; q < m.keys.size(); ++q)
       out << " " << m.keys[q] << " measured " << fmt(m.values[q], 5) << ", best run "
           << (be && t < be->target_values.size() ? fmt(be->target_values[t][q], 5) : std::string("-")) << ";";

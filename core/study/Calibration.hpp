@@ -37,6 +37,9 @@ struct MeasuredPoint {
   bool has_moisture = false;
   double moisture_percent = 0;
   double weight = 1;                 // of each value, as one measured point of a curve
+  // Changes to the base scene for this target's run only ("set": {pointer: value}): another fill's
+  // seed, so that several targets measure one value over several fills and the fit sees their mean.
+  std::vector<std::pair<std::string, json>> set;
 };
 
 struct CalibrationSpec {

@@ -120,14 +120,30 @@ TEST_CASE("Calibration \"set\": fixed changes to the base scene are made before 
     CHECK_THAT(m, Contains(dir + "/bad_set.json: /set: \"/no_such/key/deeper\""));
     CHECK_THAT(m, Contains("\"not a pointer\" is not a JSON pointer"));
   }
+  {
+    std::ofstream f(dir + "/bad_target_set.json");
+    f << R"({"base_scene": ")" << base << R"(",
+      "parameters": [{"path": "/bond_materials/0/yield_strength_Pa", "min": 1e5, "max": 1e7}],
+      "targets": [{"summary": {"max_stress_Pa": 1e6}, "set": {"/particles/no_such_bed/seed": 2}},
+                  {"summary": {"max_stress_Pa": 1e6}, "set": {"/moisture/value_percent": 8}}]})";
+  }
+  {
+    const std::string m = refusal_of(dir + "/bad_target_set.json");
+    CHECK_THAT(m, Contains(dir + "/bad_target_set.json: /targets/0/set: \"/particles/no_such_bed/seed\""));
+    CHECK_THAT(m, Contains("/targets/1/set: \"/moisture/value_percent\": give the target's moisture as \"moisture_percent\""));
+  }
   // The shipped bulk-bed calibration: its base scene as run is a valid scene with the plastic law
   // and the yielding bonds; the bulk-bed sweeps read (each run's scene validated).
   const CalibrationSpec bulk = read_calibration("scenes/porcelain/calibration_bulk_bed.json");
-  const SceneSpec sb = read_scene_text(bulk.base_text, "scenes/porcelain/bulk_bed.json");
+  const SceneSpec sb = read_scene_text(bulk.base_text, "scenes/porcelain/bulk_bed_default.json");
   CHECK(sb.contact_model == "hertz_mindlin_plastic");
   REQUIRE(sb.bond_materials.size() == 1);
   CHECK(sb.bond_materials[0].bending_yield == 2e6);
-  CHECK(bulk.targets.size() == 1);
+  REQUIRE(bulk.targets.size() == 3);  // three fills
+  CHECK(bulk.targets[0].set.empty());
+  REQUIRE(bulk.targets[2].set.size() == 1);
+  CHECK(bulk.targets[2].set[0].first == "/particles/granule_bed/seed");
+  CHECK(bulk.targets[2].set[0].second == 3);
   const std::pair<const char*, std::size_t> sweeps[] = {{"bulk_bed_bond_yield.json", 2}, {"bulk_bed_plastic_yield.json", 2},
                                                         {"bulk_bed_coarse_graining.json", 2}, {"bulk_bed_diagnostics.json", 2},
                                                         {"bulk_bed_dense_granules.json", 4}};
@@ -256,7 +272,9 @@ TEST_CASE("Calibration against measured summary values: each value's relative er
     f << R"({"base_scene": ")" << base << R"(",
       "parameters": [{"name": "bond yield strength [Pa]", "path": "/bond_materials/0/yield_strength_Pa",
                       "min": 3e5, "max": 1e7, "start": 8e5, "scale": "log"}],
-      "targets": [{"moisture_percent": 1.5, "summary": {")" << key << R"(": 1.5e6, "packing_fraction_at_max_stress": 0.25}}]})";
+      "targets": [{"moisture_percent": 1.5, "summary": {")" << key << R"(": 1.5e6, "packing_fraction_at_max_stress": 0.25}},
+                  {"moisture_percent": 1.5, "set": {"/particles/granule_bed/seed": 2},
+                   "summary": {")" << key << R"(": 1.5e6, "packing_fraction_at_max_stress": 0.25}}]})";
   };
   write_calib("calib.json", "max_stress_Pa");
   const std::string calib = std::string(bin) + " calibrate " + dir + "/calib.json --out " + dir + "/cal --processes 2 --no-plot";
@@ -266,17 +284,27 @@ TEST_CASE("Calibration against measured summary values: each value's relative er
   INFO(second);
   CHECK(rc == 1);  // stopped at the evaluation limit
   CHECK_THAT(second, Contains("resuming: 2 evaluations"));
-  CHECK_THAT(second, Contains("1 measured summary point"));
+  CHECK_THAT(second, Contains("2 measured summary points"));
+  CHECK_THAT(second, Contains("target 1 (w = 1.5 %, /particles/granule_bed/seed = 2)"));
   const json result = json::parse(slurp(dir + "/cal/calibration.json"));
-  REQUIRE(result["targets"].size() == 1);
+  REQUIRE(result["targets"].size() == 2);
   const json& t = result["targets"][0];
+  const json& t2 = result["targets"][1];
   CHECK(t["moisture_percent"].get<double>() == 1.5);
-  // The best objective is the RMS of the best run's two relative errors, as the run printed them.
-  const double s1 = t["simulated"]["max_stress_Pa"].get<double>(), s2 = t["simulated"]["packing_fraction_at_max_stress"].get<double>();
-  CHECK(s1 > 0);
-  CHECK(s2 > 0);
-  const double r1 = (s1 - 1.5e6) / 1.5e6, r2 = (s2 - 0.25) / 0.25;
-  CHECK(result["best_objective"].get<double>() == Approx(std::sqrt(0.5 * (r1 * r1 + r2 * r2))).epsilon(1e-9));
+  CHECK(!t.contains("set"));
+  CHECK(t2["set"]["/particles/granule_bed/seed"] == 2);
+  // The best objective is the RMS of the best runs' four relative errors, as the runs printed them.
+  double sq = 0;
+  for (const json* tt : {&t, &t2}) {
+    const double s1 = (*tt)["simulated"]["max_stress_Pa"].get<double>(), s2 = (*tt)["simulated"]["packing_fraction_at_max_stress"].get<double>();
+    CHECK(s1 > 0);
+    CHECK(s2 > 0);
+    const double r1 = (s1 - 1.5e6) / 1.5e6, r2 = (s2 - 0.25) / 0.25;
+    sq += r1 * r1 + r2 * r2;
+  }
+  CHECK(result["best_objective"].get<double>() == Approx(std::sqrt(sq / 4)).epsilon(1e-9));
+  // The second target's run is another fill: its packing differs from the first's.
+  CHECK(t2["simulated"]["packing_fraction_at_max_stress"].get<double>() != t["simulated"]["packing_fraction_at_max_stress"].get<double>());
   CHECK(result["history_objective"].size() == 3);
 
   // A key that the run's summary does not have stops the calibration after its first run, naming it.
