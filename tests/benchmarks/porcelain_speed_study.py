@@ -1,0 +1,108 @@
+#!/usr/bin/python3
+"""Is the bulk bed quasi-static enough? Compares the runs of a sweep that varies the punch speed
+(scenes/porcelain/bulk_bed_speed_study.json: three fills at each of three speeds) against the
+slowest speed, the nearest to quasi-static:
+
+- the wet green density at 25 MPa and after unloading, mean of the fills, and its change;
+- the loading curve (punch stress against strain, the press phase), relative L2 difference from
+  15 % strain to the smallest strain at which a run reached 25 MPa: per fill against the same fill
+  at the slowest speed, and of the fills' mean curve against the slowest speed's mean curve;
+- the largest inertial number once the stress exceeded 0.25 MPa.
+
+    tests/benchmarks/porcelain_speed_study.py out/speed_study [--plot FIG.png]
+
+The issue's test: the default speed changes the density at 25 MPa by less than 0.5 % and the
+stress-strain curve by less than 2 %.
+"""
+import argparse
+import os
+import sys
+
+import h5py
+import numpy as np
+
+PRESS = 1  # DiePressingScene::Phase::Press
+
+
+def read(run_dir):
+    with h5py.File(os.path.join(run_dir, "results.h5"), "r") as f:
+        summ = {k: f["summary"].attrs[k] for k in f["summary"].attrs} if "summary" in f else {}
+        ser = {k: np.array(f["series"][k]) for k in ("phase", "strain", "stress_Pa", "inertial_number")}
+    m = ser["phase"] == PRESS
+    return summ, ser["strain"][m], ser["stress_Pa"][m], ser
+
+
+def rel_l2(a, b):
+    return float(np.sqrt(np.mean((a - b) ** 2)) / np.sqrt(np.mean(b ** 2)))
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("sweep", help="the sweep's output folder (sweep.h5 and run_K)")
+    ap.add_argument("--plot", help="PNG: the mean loading curves by speed")
+    a = ap.parse_args()
+    with h5py.File(os.path.join(a.sweep, "sweep.h5"), "r") as f:
+        import json
+        spec = json.loads(f.attrs["sweep_json"])
+    params = {p["path"]: p["values"] for p in spec["parameters"]}
+    speeds = params["/die_pressing/punch_speed_m_s"]
+    seeds = params["/particles/granule_bed/seed"]
+    runs = {}
+    for k, (v, s) in enumerate(zip(speeds, seeds)):
+        d = os.path.join(a.sweep, f"run_{k}")
+        try:
+            runs[(v, s)] = read(d)
+        except (OSError, KeyError) as e:
+            print(f"run_{k} (speed {v} m/s, seed {s}): not readable ({e}); left out", file=sys.stderr)
+    done = {key: r for key, r in runs.items() if "green_density_wet_at_25MPa_kg_m3" in r[0]}
+    if not done:
+        sys.exit("no finished run")
+    vs = sorted({v for v, _ in done}, reverse=True)
+    ref_v = vs[-1]
+    lo = 0.15
+    hi = min(float(r[0]["strain_at_25MPa"]) for r in done.values())
+    grid = np.linspace(lo, hi, 400)
+    curve = {key: np.interp(grid, r[1], r[2]) for key, r in done.items()}
+    mean_curve = {v: np.mean([curve[key] for key in curve if key[0] == v], axis=0) for v in vs}
+
+    def mean_of(v, name):
+        x = [float(r[0][name]) for key, r in done.items() if key[0] == v]
+        return np.mean(x), len(x)
+
+    print(f"reference: {ref_v} m/s; curves compared from strain {lo} to {hi:.3f}\n")
+    print("| punch speed | fills | inertial number (max above 0.25 MPa) | wet density at 25 MPa: mean | vs slowest | "
+          "after unloading: mean | vs slowest | curve vs slowest, mean curve | curve vs same fill at slowest (each fill) |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    for v in vs:
+        rho, n = mean_of(v, "green_density_wet_at_25MPa_kg_m3")
+        rho_u, _ = mean_of(v, "green_density_wet_after_unloading_kg_m3")
+        rho_ref, _ = mean_of(ref_v, "green_density_wet_at_25MPa_kg_m3")
+        rho_uref, _ = mean_of(ref_v, "green_density_wet_after_unloading_kg_m3")
+        inert = max(float(r[0]["max_inertial_number"]) for key, r in done.items() if key[0] == v)
+        paired = [rel_l2(curve[(v, s)], curve[(ref_v, s)]) for (vv, s) in done if vv == v and (ref_v, s) in curve]
+        print(f"| {v} m/s | {n} | {inert:.2e} | {rho / 1e3:.4f} g/cm³ | {100 * (rho / rho_ref - 1):+.2f} % | "
+              f"{rho_u / 1e3:.4f} | {100 * (rho_u / rho_uref - 1):+.2f} % | {100 * rel_l2(mean_curve[v], mean_curve[ref_v]):.2f} % | "
+              + ", ".join(f"{100 * p:.2f} %" for p in paired) + " |")
+    print("\nper fill (wet density at 25 MPa, g/cm³):")
+    for v in vs:
+        print(f"  {v} m/s: " + ", ".join(f"seed {s}: {float(done[(v, s)][0]['green_density_wet_at_25MPa_kg_m3']) / 1e3:.4f}"
+                                         for (vv, s) in sorted(done) if vv == v))
+    if a.plot:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+        fig, ax = plt.subplots(figsize=(7, 4.5))
+        for v, style in zip(vs, ["-", "--", ":"]):
+            ax.plot(grid, mean_curve[v] / 1e6, style, label=f"{v} m/s (mean of {sum(1 for k in done if k[0] == v)} fills)")
+        ax.set_xlabel("strain")
+        ax.set_ylabel("punch stress (MPa)")
+        ax.set_yscale("log")
+        ax.legend()
+        ax.set_title("Porcelain bulk bed, 1.5 wt.%: loading curves by punch speed")
+        fig.tight_layout()
+        fig.savefig(a.plot, dpi=120)
+        print(f"\nwritten {a.plot}")
+
+
+if __name__ == "__main__":
+    main()
