@@ -42,8 +42,15 @@ Vec3 rotate(const double* q, const Vec3& b) {
   return b + t * q[0] + cross(u, t);
 }
 
-ClumpShape make_clump_shape(const std::vector<std::array<double, 4>>& spheres, const std::string& name, int cells) {
+std::array<double, 4> turn_about_y(double angle) { return {std::cos(0.5 * angle), 0, std::sin(0.5 * angle), 0}; }
+
+ClumpShape make_clump_shape(const std::vector<std::array<double, 4>>& spheres, const std::string& name, int cells, bool planar) {
   if (spheres.empty()) throw std::invalid_argument("a clump needs at least one sphere");
+  if (planar)
+    for (const auto& s : spheres)
+      if (s[1] != spheres[0][1])
+        throw std::invalid_argument("plane strain: every sphere of a clump needs the same y (its centres in one x-z plane); found y = " +
+                                    std::to_string(spheres[0][1]) + " and " + std::to_string(s[1]) + " m");
   Vec3 lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
   for (const auto& s : spheres) {
     if (!(s[3] > 0)) throw std::invalid_argument("a clump's sphere radius must be > 0");
@@ -75,15 +82,32 @@ ClumpShape make_clump_shape(const std::vector<std::array<double, 4>>& spheres, c
   // Inertia about the centre of mass: I = tr(C) 1 - C, C = second moment about the centre.
   const Eigen::Matrix3d C = SS - V * com * com.transpose();
   const Eigen::Matrix3d I = C.trace() * Eigen::Matrix3d::Identity() - C;
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(I);
-  Eigen::Matrix3d R = es.eigenvectors();  // columns: principal axes in the input frame
-  if (R.determinant() < 0) R.col(2) *= -1;  // a rotation, not a reflection
+  Eigen::Matrix3d R;  // columns: principal axes in the input frame
+  Eigen::Vector3d moments;
+  Eigen::Vector3d centre = com;
+  if (planar) {
+    // The union is symmetric about the centres' plane; the grid's I_xy and I_yz are discretisation
+    // error. Keep y as an axis and find the other two in the x-z plane.
+    centre.y() = spheres[0][1];
+    Eigen::Matrix2d I2;
+    I2 << I(0, 0), I(0, 2), I(2, 0), I(2, 2);
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> e2(I2);
+    const Eigen::Vector2d a = e2.eigenvectors().col(0);  // the smaller in-plane moment: the long axis
+    R << a(0), 0, -a(1), 0, 1, 0, a(1), 0, a(0);         // (a, y, a x y): right-handed
+    moments << e2.eigenvalues()(0), I(1, 1), e2.eigenvalues()(1);
+  } else {
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(I);
+    R = es.eigenvectors();
+    if (R.determinant() < 0) R.col(2) *= -1;  // a rotation, not a reflection
+    moments = es.eigenvalues();
+  }
   ClumpShape out;
   out.name = name;
   out.volume = V;
-  out.inertia = {es.eigenvalues()(0), es.eigenvalues()(1), es.eigenvalues()(2)};
+  out.inertia = {moments(0), moments(1), moments(2)};
   for (const auto& s : spheres) {
-    const Eigen::Vector3d b = R.transpose() * (Eigen::Vector3d(s[0], s[1], s[2]) - com);
+    Eigen::Vector3d b = R.transpose() * (Eigen::Vector3d(s[0], s[1], s[2]) - centre);
+    if (planar) b(1) = 0;  // in the plane exactly
     out.centre.push_back({b(0), b(1), b(2)});
     out.radius.push_back(s[3]);
     out.bounding_radius = std::max(out.bounding_radius, b.norm() + s[3]);

@@ -29,7 +29,11 @@ struct ClumpShape {
 
 // Mass properties of the union of spheres (x, y, z, r in any frame) by midpoint integration on a
 // grid of `cells` along the longest side; the result is in its principal frame.
-ClumpShape make_clump_shape(const std::vector<std::array<double, 4>>& spheres, const std::string& name, int cells = 160);
+// planar: a grain of plane strain, whose sphere centres all lie in one x-z plane (equal y; else
+// std::invalid_argument). Its body y axis is then the world's y exactly (the principal axes are
+// found in the x-z plane only), so a clump turned about y keeps its members in the plane bit for bit.
+ClumpShape make_clump_shape(const std::vector<std::array<double, 4>>& spheres, const std::string& name, int cells = 160,
+                            bool planar = false);
 // "wheat_4", "wheat_8": 6.7 x 3.2 x 2.9 mm wheat grains (Sarnavi et al. 2013, Fig. 2) as 4 or 8 spheres.
 bool clump_preset(const std::string& name, std::vector<std::array<double, 4>>& spheres);
 
@@ -46,6 +50,8 @@ struct ClumpList {
 
 // Rotates a body-frame vector to the world frame with quaternion q (4 numbers).
 Vec3 rotate(const double* q, const Vec3& b);
+// The orientation turned by `angle` [rad] about the world y axis: a planar grain's orientations.
+std::array<double, 4> turn_about_y(double angle);
 // The world angular velocity of clump c (from its angular momentum).
 Vec3 clump_angular_velocity(const ClumpList& c, std::size_t k);
 

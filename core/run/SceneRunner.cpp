@@ -268,10 +268,13 @@ BuiltScene build_scene(const SceneSpec& spec, std::unique_ptr<SceneController> c
       // Clumps in the bounding spheres placed, each turned at random (uniform over rotations, Shoemake 1992).
       Rng rng(ins.seed ^ 0x9E3779B97F4A7C15ULL);
       constexpr double kTwoPi = 6.283185307179586476925;
+      // In plane strain each is turned about y only (uniform angle), so its members stay in the plane.
       for (const auto& [x, r] : place_random(ins)) {
         const double u1 = rng.uniform(), u2 = rng.uniform(), u3 = rng.uniform();
-        const std::array<double, 4> q = {std::sqrt(1 - u1) * std::sin(kTwoPi * u2), std::sqrt(1 - u1) * std::cos(kTwoPi * u2),
-                                         std::sqrt(u1) * std::sin(kTwoPi * u3), std::sqrt(u1) * std::cos(kTwoPi * u3)};
+        const std::array<double, 4> q =
+            spec.plane_strain ? turn_about_y(kTwoPi * u1)
+                              : std::array<double, 4>{std::sqrt(1 - u1) * std::sin(kTwoPi * u2), std::sqrt(1 - u1) * std::cos(kTwoPi * u2),
+                                                      std::sqrt(u1) * std::sin(kTwoPi * u3), std::sqrt(u1) * std::cos(kTwoPi * u3)};
         add_clump(s, spec.clump_shapes[shape], x, q, ins.density, ins.material);
       }
     }
@@ -328,10 +331,6 @@ BuiltScene build_scene(const SceneSpec& spec, std::unique_ptr<SceneController> c
       d.error("/bonds", e.what());
       d.throw_if_any();
     }
-  }
-  if (spec.plane_strain && s.clumps.size()) {
-    d.error("/plane_strain", "plane strain is for spheres (the 2D papers' discs); clumps turn in 3D");
-    d.throw_if_any();
   }
   if (spec.plane_strain) {
     // Discs in one x-z plane: inserted particles are; granules and particle files must be too.

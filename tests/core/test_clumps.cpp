@@ -164,3 +164,63 @@ TEST_CASE("A clump run stopped and resumed gives the uninterrupted run's results
   for (std::size_t r = 0; r < a.rows.size(); ++r)
     for (std::size_t c = 0; c < a.rows[r].size(); ++c) REQUIRE(std::memcmp(&a.rows[r][c], &b.rows[r][c], sizeof(double)) == 0);
 }
+
+TEST_CASE("Plane-strain clumps stay in their plane bit for bit, turn only about y, and rest on the floor with their weight",
+          "[clump][plane_strain]") {
+  omp_set_num_threads(1);
+  // Two-sphere grains (the 2D silo's elongated grains), 0.6 mm apart, 0.5 mm radius, poured into a
+  // 2D box 12 mm wide (grain friction 0.3, frictionless walls), as discs in the x-z plane y = 0.
+  json j = box_scene(0.3, 0.5);
+  j["plane_strain"] = true;
+  j["particles"]["count"] = 40;
+  j["particles"]["clump"] = {{"spheres_m", {-0.3e-3, 0, 0, 0.5e-3, 0.3e-3, 0, 0, 0.5e-3}}};
+  j["particles"]["region"] = {{"type", "box"}, {"min_m", {0, -0.5e-3, 0}}, {"max_m", {0.012, 0.5e-3, 0.03}}};
+  j["walls"] = {{{"name", "left"}, {"type", "plane"}, {"material", "steel"}, {"point_m", {0, 0, 0}}, {"normal", {1, 0, 0}}},
+                {{"name", "right"}, {"type", "plane"}, {"material", "steel"}, {"point_m", {0.012, 0, 0}}, {"normal", {-1, 0, 0}}},
+                {{"name", "floor"}, {"type", "plane"}, {"material", "steel"}, {"point_m", {0, 0, 0}}, {"normal", {0, 0, 1}}}};
+  const SceneSpec spec = read_scene_text(j.dump(), "planar_clumps.json");
+  BuiltScene b = build_scene(spec, make_scene_controller(spec));
+  RunOptions opt;
+  opt.out_dir = (fs::temp_directory_path() / "gp_clumps_planar").string();
+  opt.quiet = true;
+  std::ostringstream log;
+  const RunOutcome r = run_scene(spec, b, opt, log);
+  INFO(log.str());
+  REQUIRE(r.exit_code == 0);
+  const System& s = b.sys;
+  REQUIRE(s.clumps.size() == 40);
+  const double y0 = s.p.x[0].y;
+  for (std::size_t i = 0; i < s.p.size(); ++i) REQUIRE(s.p.x[i].y == y0);  // in the plane, exactly
+  double weight = 0, turned = 0;
+  for (std::size_t k = 0; k < s.clumps.size(); ++k) {
+    REQUIRE(s.clumps.L[k].x == 0);
+    REQUIRE(s.clumps.L[k].z == 0);
+    REQUIRE(s.clumps.v[k].y == 0);
+    weight += s.clumps.m[k] * 9.81;
+    turned += std::abs(s.clumps.q[4 * k + 2]);  // the grains were placed and came to rest turned about y
+  }
+  CHECK(turned > 0.1 * double(s.clumps.size()));
+  double floor = 0;
+  for (const Wall& w : s.walls)
+    if (w.name == "floor") floor = w.normal_force;
+  CHECK(floor == Approx(weight).epsilon(5e-3));  // frictionless side walls carry none of it
+  CHECK(r.summary.at("kinetic_energy_J") < 1e-6 * weight * 0.03);
+
+  // Spheres off the plane are refused, naming the field.
+  json bad = j;
+  bad["particles"]["clump"] = {{"spheres_m", {-0.3e-3, 0, 0, 0.5e-3, 0.3e-3, 0.1e-3, 0, 0.5e-3}}};
+  try {
+    read_scene_text(bad.dump(), "planar_clumps.json");
+    FAIL("no error for a grain off the plane");
+  } catch (const SceneError& e) {
+    CHECK_THAT(e.what(), Catch::Matchers::Contains("planar_clumps.json: /particles/clump/spheres_m: plane strain"));
+  }
+  json preset = j;
+  preset["particles"]["clump"] = {{"preset", "wheat_8"}};
+  try {
+    read_scene_text(preset.dump(), "planar_clumps.json");
+    FAIL("no error for the 8-sphere wheat grain in plane strain");
+  } catch (const SceneError& e) {
+    CHECK_THAT(e.what(), Catch::Matchers::Contains("give \"spheres_m\" with y = 0"));
+  }
+}
