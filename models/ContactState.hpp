@@ -2,6 +2,8 @@
 #pragma once
 #include <numbers>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 
 #include "core/math/Vec3.hpp"
 
@@ -12,6 +14,15 @@ struct ContactState {
   Vec3 mr;  // accumulated rolling moment on i (elastic-plastic rolling only) [N m]
   double dmax = 0;  // largest overlap so far (elastic-plastic normal law only) [m]
 };
+
+// Whether a state holds any history (a bit set in any of its numbers; -0.0 counts): one test of
+// the ORed bits instead of seven floating-point comparisons, for the pair loop's separated pairs.
+inline bool has_history(const ContactState& s) {
+  static_assert(sizeof(ContactState) == 7 * sizeof(double), "ContactState is seven doubles");
+  std::uint64_t w[7];
+  std::memcpy(w, &s, sizeof w);
+  return (w[0] | w[1] | w[2] | w[3] | w[4] | w[5] | w[6]) != 0;
+}
 
 // What a contact law needs to know about one contact at one step.
 // n points from i to the other body (particle j or the wall); vrel is the velocity of i's contact
@@ -24,6 +35,26 @@ struct ContactKinematics {
   double vn;     // dot(vrel, n), > 0 while approaching [m/s]
   Vec3 vt;       // tangential part of vrel [m/s]
 };
+
+// The kinematics of a contact between spheres i and j, from d = x_j - x_i (dist2 = |d|^2, below
+// (r_i + r_j)^2), the centres' relative velocity dv = v_i - v_j and the lever sum
+// ws = w_i r_i + w_j r_j (the contact point's velocity relative to j's is dv + ws x n). Written
+// once: the force kernel's batches (a vectorised loop over a batch's lanes) and the CVODE
+// reference both call it.
+inline ContactKinematics sphere_pair_kinematics(const Vec3& d, double dist2, const Vec3& dv, const Vec3& ws, double ri, double rj,
+                                                double mi, double mj) {
+  const double rsum = ri + rj;
+  const double dist = std::sqrt(dist2);
+  ContactKinematics c;
+  c.n = d * (1.0 / dist);
+  c.delta = rsum - dist;
+  c.rstar = ri * rj / rsum;
+  c.mstar = mi * mj / (mi + mj);
+  const Vec3 vrel = dv + cross(ws, c.n);
+  c.vn = dot(vrel, c.n);
+  c.vt = vrel - c.n * c.vn;
+  return c;
+}
 
 // What a normal+tangential law returns: force on i is -fn n + ft.
 struct ContactForce {

@@ -132,24 +132,13 @@ class ContactForceKernel final : public ForceKernel {
           if constexpr (HasBonds) skip = skip || (pair_bond[k] >= 0 && !bond_broken[pair_bond[k]]);
           if (skip) {
             // Forget a separated pair's history; one with none is left alone (no store per pair and step).
-            if (st[k].xi.x != 0 || st[k].xi.y != 0 || st[k].xi.z != 0 || st[k].mr.x != 0 || st[k].mr.y != 0 || st[k].mr.z != 0 ||
-                st[k].dmax != 0)
-              st[k] = ContactState{};
+            if (has_history(st[k])) st[k] = ContactState{};
             if (slot[k] >= 0) { cf[slot[k]] = Vec3{}; ct[slot[k]] = Vec3{}; }
             continue;
           }
           ++contacts;
-          const double dist = std::sqrt(dist2);
-          ContactKinematics ck;
-          ck.n = d * (1.0 / dist);
-          ck.delta = rsum - dist;
-          ck.rstar = ri * r[j] / rsum;
-          ck.mstar = mi * m[j] / (mi + m[j]);
-          // Velocity of i's contact point relative to j's (lever arms to the contact point).
-          const Vec3 vrel = vi - v[j] + cross(wri + w[j] * r[j], ck.n);
-          ck.vn = dot(vrel, ck.n);
-          ck.vt = vrel - ck.n * ck.vn;
-          batch.push(k, i, j, prow + mat[j], ck, st[k].xi, st[k].dmax);
+          // The kinematics (a square root, divisions) run over the batch's lanes, vectorised.
+          batch.push(k, i, j, prow + mat[j], d, dist2, vi - v[j], wri + w[j] * r[j], ri, r[j], mi, m[j], st[k].xi, st[k].dmax);
           if (batch.n == ContactBatch<Elastic>::kSize) flush();
         }
       }

@@ -104,17 +104,10 @@ struct Problem {
       const int j = q.j;
       const Vec3 d = p.x[j] - p.x[i];
       const double dist2 = norm2(d), rsum = p.r[i] + p.r[j];
-      const double dist = std::sqrt(dist2);
       q.touching = dist2 < rsum * rsum;
-      q.k.n = d * (1.0 / dist);
-      q.k.delta = rsum - dist;
-      q.k.rstar = p.r[i] * p.r[j] / rsum;
-      q.k.mstar = p.m[i] * p.m[j] / (p.m[i] + p.m[j]);
-      const Vec3 vrel = p.v[i] - p.v[j] + cross(p.w[i] * p.r[i] + p.w[j] * p.r[j], q.k.n);
-      q.k.vn = dot(vrel, q.k.n);
-      q.k.vt = vrel - q.k.n * q.k.vn;
+      q.k = sphere_pair_kinematics(d, dist2, p.v[i] - p.v[j], p.w[i] * p.r[i] + p.w[j] * p.r[j], p.r[i], p.r[j], p.m[i], p.m[j]);
       const Vec3 dv = p.v[j] - p.v[i];
-      q.ndot = (dv - q.k.n * dot(dv, q.k.n)) / dist;
+      q.ndot = (dv - q.k.n * dot(dv, q.k.n)) / std::sqrt(dist2);
     } else {
       double dist = 0;
       s->walls[q.wall].distance(p.x[i], dist, q.k.n);  // a plane at rest: n is fixed
