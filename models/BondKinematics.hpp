@@ -45,6 +45,11 @@ inline BondKinematics bond_kinematics_rel(const Vec3& c, const Vec3& dv, const V
   return k;
 }
 
+// The bond's turn about its own axis n in one step: the mean of the two particles' spins along it,
+// from ws = w_i + w_j (models/README.md, Objectivity). Written once for the batch's lanes, the scalar
+// path and the batch's test of which ranges need the scalar path.
+inline double bond_spin_angle(const Vec3& ws, const Vec3& n, double dt) { return 0.5 * dot(ws, n) * dt; }
+
 inline BondKinematics bond_kinematics(const Vec3& xi, const Vec3& xj, const Vec3& vi, const Vec3& vj, const Vec3& wi,
                                       const Vec3& wj, double L0) {
   return bond_kinematics_rel(xj - xi, vi - vj, wi + wj, wi - wj, L0);

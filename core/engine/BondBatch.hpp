@@ -70,7 +70,7 @@ struct BondBatch {
     for (int k = k0; k < k1; ++k) {
       const int i = bl.i[k], j = bl.j[k];
       const Vec3 c = p.x[j] - p.x[i];
-      if (std::abs(0.5 * dot(p.w[i] + p.w[j], c * (1 / norm(c))) * dt) >= kSpinTaylorLimit) return true;
+      if (std::abs(bond_spin_angle(p.w[i] + p.w[j], c * (1 / norm(c)), dt)) >= kSpinTaylorLimit) return true;
     }
     return false;
   }
@@ -120,7 +120,7 @@ struct BondBatch {
       vtx_[l] = kin.vt.x; vty_[l] = kin.vt.y; vtz_[l] = kin.vt.z;
       wnx_[l] = kin.wn.x; wny_[l] = kin.wn.y; wnz_[l] = kin.wn.z;
       wtx_[l] = kin.wt.x; wty_[l] = kin.wt.y; wtz_[l] = kin.wt.z;
-      sp_[l] = 0.5 * dot(ws, kin.n) * dt;
+      sp_[l] = bond_spin_angle(ws, kin.n, dt);
     }
     // Pass 2: the stored vectors carried with the bond (only once it has a previous direction).
 #pragma GCC ivdep

@@ -92,7 +92,7 @@ class BondKernelImpl final : public BondKernel {
     if (norm2(b.normal[k]) > 0) {
       const Vec3 a = b.normal[k];
       double cs, sn;
-      spin_cos_sin(0.5 * dot(p.w[i] + p.w[j], kin.n) * dt, cs, sn);
+      spin_cos_sin(bond_spin_angle(p.w[i] + p.w[j], kin.n, dt), cs, sn);
       carry_bond_vectors(a, kin.n, cs, sn, b.tangential[k], b.torsion[k], b.bending[k]);
     }
     b.normal[k] = kin.n;
