@@ -7,6 +7,8 @@ slowest speed, the nearest to quasi-static:
 - the loading curve (punch stress against strain, the press phase), relative L2 difference from
   15 % strain to the smallest strain at which a run reached 25 MPa: per fill against the same fill
   at the slowest speed, and of the fills' mean curve against the slowest speed's mean curve;
+- the wet green density on the loading curve at 2, 5, 10, 15 and 20 MPa (at the first crossing,
+  as export-surrogate reads it), mean of the fills, against the slowest speed;
 - the largest inertial number once the stress exceeded 0.25 MPa.
 
     tests/benchmarks/porcelain_speed_study.py out/speed_study [--plot FIG.png]
@@ -27,7 +29,7 @@ PRESS = 1  # DiePressingScene::Phase::Press
 def read(run_dir):
     with h5py.File(os.path.join(run_dir, "results.h5"), "r") as f:
         summ = {k: f["summary"].attrs[k] for k in f["summary"].attrs} if "summary" in f else {}
-        ser = {k: np.array(f["series"][k]) for k in ("phase", "strain", "stress_Pa", "inertial_number")}
+        ser = {k: np.array(f["series"][k]) for k in ("phase", "strain", "stress_Pa", "inertial_number", "green_density_wet_kg_m3")}
     m = ser["phase"] == PRESS
     return summ, ser["strain"][m], ser["stress_Pa"][m], ser
 
@@ -40,10 +42,17 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("sweep", help="the sweep's output folder (sweep.h5 and run_K)")
     ap.add_argument("--plot", help="PNG: the mean loading curves by speed")
+    here = os.path.dirname(os.path.abspath(__file__))
+    ap.add_argument("--sweep-file", default=os.path.join(here, "..", "..", "scenes", "porcelain", "bulk_bed_speed_study.json"),
+                    help="the sweep file, read while the sweep has not written sweep.h5 yet")
     a = ap.parse_args()
-    with h5py.File(os.path.join(a.sweep, "sweep.h5"), "r") as f:
-        import json
-        spec = json.loads(f.attrs["sweep_json"])
+    import json
+    if os.path.exists(os.path.join(a.sweep, "sweep.h5")):
+        with h5py.File(os.path.join(a.sweep, "sweep.h5"), "r") as f:
+            spec = json.loads(f.attrs["sweep_json"])
+    else:  # still running: the runs so far, with the shipped sweep file's parameters
+        with open(a.sweep_file) as f:
+            spec = json.load(f)
     params = {p["path"]: p["values"] for p in spec["parameters"]}
     speeds = params["/die_pressing/punch_speed_m_s"]
     seeds = params["/particles/granule_bed/seed"]
@@ -83,6 +92,23 @@ def main():
         print(f"| {v} m/s | {n} | {inert:.2e} | {rho / 1e3:.4f} g/cm³ | {100 * (rho / rho_ref - 1):+.2f} % | "
               f"{rho_u / 1e3:.4f} | {100 * (rho_u / rho_uref - 1):+.2f} % | {100 * rel_l2(mean_curve[v], mean_curve[ref_v]):.2f} % | "
               + ", ".join(f"{100 * p:.2f} %" for p in paired) + " |")
+    pressures = [2e6, 5e6, 10e6, 15e6, 20e6]  # 25 MPa: the summary's (the press phase ends on its crossing)
+
+    def density_at(ser, P):
+        m = ser["phase"] == PRESS
+        sig, rho = ser["stress_Pa"][m], ser["green_density_wet_kg_m3"][m]
+        k = int(np.argmax(sig >= P))
+        if sig[k] < P:
+            return float("nan")
+        if k == 0:
+            return float(rho[0])
+        return float(rho[k - 1] + (rho[k] - rho[k - 1]) * (P - sig[k - 1]) / (sig[k] - sig[k - 1]))
+
+    rho_at = {v: np.mean([[density_at(r[3], P) for P in pressures] for key, r in done.items() if key[0] == v], axis=0) for v in vs}
+    print("\n| punch speed | " + " | ".join(f"density at {P / 1e6:g} MPa vs slowest" for P in pressures) + " |")
+    print("|---|" + "---|" * len(pressures))
+    for v in vs:
+        print(f"| {v} m/s | " + " | ".join(f"{100 * (a / b - 1):+.2f} %" for a, b in zip(rho_at[v], rho_at[ref_v])) + " |")
     print("\nper fill (wet density at 25 MPa, g/cm³):")
     for v in vs:
         print(f"  {v} m/s: " + ", ".join(f"seed {s}: {float(done[(v, s)][0]['green_density_wet_at_25MPa_kg_m3']) / 1e3:.4f}"

@@ -39,6 +39,24 @@ json box_scene(double mu, double stop) {
           {"stop", {{"time_s", stop}}},
           {"output", {{"series_interval_s", stop / 20}}}};
 }
+// A clump scene run on one thread into a temporary folder; the built scene stays for the checks.
+struct ClumpRun {
+  BuiltScene b;
+  RunOutcome r;
+  std::string log;
+};
+ClumpRun run_clump_scene(const json& scene, const std::string& name) {
+  omp_set_num_threads(1);
+  const SceneSpec spec = read_scene_text(scene.dump(), name + ".json");
+  ClumpRun run{build_scene(spec, make_scene_controller(spec)), {}, {}};
+  RunOptions opt;
+  opt.out_dir = (fs::temp_directory_path() / ("gp_" + name)).string();
+  opt.quiet = true;
+  std::ostringstream log;
+  run.r = run_scene(spec, run.b, opt, log);
+  run.log = log.str();
+  return run;
+}
 }  // namespace
 
 TEST_CASE("Clump mass properties: one sphere, two overlapping spheres counted once, the wheat presets", "[clump]") {
@@ -109,17 +127,11 @@ TEST_CASE("A torque-free symmetric clump precesses at L / I_perp about its angul
 }
 
 TEST_CASE("Clumps poured into a frictionless box rest on the floor with their weight and never touch their own members", "[clump][statics]") {
-  omp_set_num_threads(1);
-  const SceneSpec spec = read_scene_text(box_scene(0.5, 0.6).dump(), "clumps.json");
-  BuiltScene b = build_scene(spec, make_scene_controller(spec));
-  RunOptions opt;
-  opt.out_dir = (fs::temp_directory_path() / "gp_clumps_box").string();
-  opt.quiet = true;
-  std::ostringstream log;
-  const RunOutcome r = run_scene(spec, b, opt, log);
-  INFO(log.str());
+  const ClumpRun run = run_clump_scene(box_scene(0.5, 0.6), "clumps_box");
+  const RunOutcome& r = run.r;
+  INFO(run.log);
   REQUIRE(r.exit_code == 0);
-  const System& s = b.sys;
+  const System& s = run.b.sys;
   REQUIRE(s.clumps.size() == 120);
   REQUIRE(s.p.size() == 480);
   double weight = 0;
@@ -167,7 +179,6 @@ TEST_CASE("A clump run stopped and resumed gives the uninterrupted run's results
 
 TEST_CASE("Plane-strain clumps stay in their plane bit for bit, turn only about y, and rest on the floor with their weight",
           "[clump][plane_strain]") {
-  omp_set_num_threads(1);
   // Two-sphere grains (the 2D silo's elongated grains), 0.6 mm apart, 0.5 mm radius, poured into a
   // 2D box 12 mm wide (grain friction 0.3, frictionless walls), as discs in the x-z plane y = 0.
   json j = box_scene(0.3, 0.5);
@@ -178,16 +189,11 @@ TEST_CASE("Plane-strain clumps stay in their plane bit for bit, turn only about 
   j["walls"] = {{{"name", "left"}, {"type", "plane"}, {"material", "steel"}, {"point_m", {0, 0, 0}}, {"normal", {1, 0, 0}}},
                 {{"name", "right"}, {"type", "plane"}, {"material", "steel"}, {"point_m", {0.012, 0, 0}}, {"normal", {-1, 0, 0}}},
                 {{"name", "floor"}, {"type", "plane"}, {"material", "steel"}, {"point_m", {0, 0, 0}}, {"normal", {0, 0, 1}}}};
-  const SceneSpec spec = read_scene_text(j.dump(), "planar_clumps.json");
-  BuiltScene b = build_scene(spec, make_scene_controller(spec));
-  RunOptions opt;
-  opt.out_dir = (fs::temp_directory_path() / "gp_clumps_planar").string();
-  opt.quiet = true;
-  std::ostringstream log;
-  const RunOutcome r = run_scene(spec, b, opt, log);
-  INFO(log.str());
+  const ClumpRun run = run_clump_scene(j, "planar_clumps");
+  const RunOutcome& r = run.r;
+  INFO(run.log);
   REQUIRE(r.exit_code == 0);
-  const System& s = b.sys;
+  const System& s = run.b.sys;
   REQUIRE(s.clumps.size() == 40);
   const double y0 = s.p.x[0].y;
   for (std::size_t i = 0; i < s.p.size(); ++i) REQUIRE(s.p.x[i].y == y0);  // in the plane, exactly
