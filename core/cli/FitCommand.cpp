@@ -376,7 +376,7 @@ int fit_law_command(const FitLawOptions& o, std::ostream& out) {
 
 int reproduce_laws_command(const ReproduceLawsOptions& o, std::ostream& out) {
   const std::string sweep_file =
-      o.sweep_file.empty() ? std::string(kSourceDir) + "/scenes/porcelain/moisture_sweep.json" : o.sweep_file;
+      o.sweep_file.empty() ? std::string(kSourceDir) + "/scenes/porcelain/bulk_moisture_sweep.json" : o.sweep_file;
   const SweepSpec spec = read_sweep(sweep_file);
   const std::string h5 = o.out_dir + "/sweep.h5";
   bool reuse = false;

@@ -229,7 +229,7 @@ Command add_reproduce_laws(CLI::App& app) {
   auto* repro = app.add_subcommand("reproduce-laws", "Run the porcelain moisture sweep (or reuse OUT/sweep.h5 made by the same "
                                                      "files), fit the paper's Table 3 laws for green density and porosity at "
                                                      "25 MPa, and print ours beside the paper's.");
-  repro->add_option("--sweep", ro->sweep_file, "Sweep file (default: scenes/porcelain/moisture_sweep.json)");
+  repro->add_option("--sweep", ro->sweep_file, "Sweep file (default: scenes/porcelain/bulk_moisture_sweep.json, the bulk bed; scenes/porcelain/moisture_sweep.json is the paper's thin bed)");
   repro->add_option("--out", ro->out_dir, "Output folder")->capture_default_str();
   repro->add_option("--processes", ro->processes, "Worker processes for the sweep")->check(CLI::Range(1, 4096));
   return {repro, [ro] { return gp::reproduce_laws_command(*ro, std::cout); }};

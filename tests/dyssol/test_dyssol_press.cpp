@@ -206,3 +206,27 @@ TEST_CASE("Dyssol: without a surrogate the unit applies the paper's 25 MPa laws 
   CHECK(r.state.at("Porosity [%]")[0].second == Approx(39.11 * std::exp(-0.06025 * 5)).epsilon(kTolerance));
   fs::remove_all(dir);
 }
+
+TEST_CASE("Dyssol: DyssolC presses with the shipped bulk-bed surrogate and gets its laws back", "[dyssol][shipped]") {
+  // The surrogate users take into their flowsheets (data/porcelain/bulk_bed_surrogate/, exported
+  // from the bulk bed's moisture sweep): 2 wt.% at 25 MPa, then 8 wt.% at 15 MPa.
+  const fs::path shipped = "data/porcelain/bulk_bed_surrogate";
+  const json j = json::parse(read_text(shipped / "surrogate.json"));
+  const std::string fragment = read_text(shipped / "dyssol_unit_parameters.txt");
+  const fs::path dir = fresh_dir("press_shipped");
+  const DyssolRun r = run_dyssol(dir / "run", "0 0.98 0.02 10 0.92 0.08",
+                                 fragment + "UNIT_PARAMETER \"Press\" \"Pressing pressure\" 0 25e6 10 15e6\n");
+  INFO("DyssolC output:\n" << r.log);
+  CHECK(r.log.find("Error!") == std::string::npos);
+  CHECK(r.log.find("Warning!") == std::string::npos);
+  const auto& density = r.state.at("Green density wet [kg/m3]");
+  const auto& porosity = r.state.at("Porosity [%]");
+  REQUIRE(density.size() == 2);
+  const double P[] = {25e6, 15e6}, w[] = {2, 8};
+  for (int i = 0; i < 2; ++i) {
+    INFO("P = " << P[i] << " Pa, w = " << w[i] << " wt.%");
+    CHECK(density[i].second == Approx(law_from_json(j.at("green_density_wet"), P[i], w[i])).epsilon(kTolerance));
+    CHECK(porosity[i].second == Approx(law_from_json(j.at("porosity"), P[i], w[i])).epsilon(kTolerance));
+  }
+  fs::remove_all(dir);
+}

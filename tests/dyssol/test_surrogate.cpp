@@ -12,9 +12,11 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "core/io/JsonReader.hpp"
 #include "core/analysis/Surrogate.hpp"
+#include "core/study/Sweep.hpp"
 #include "models/dyssol/PressingLaw.hpp"
 #include "tests/dyssol/SweepFixture.hpp"
 
@@ -306,4 +308,46 @@ TEST_CASE("Surrogate: the wet and dry moisture bases convert both ways", "[surro
   CHECK(dyssol::wet_percent_from_dry_basis(0.1) == Approx(100 * 0.1 / 1.1));
   CHECK(dyssol::dry_basis_from_wet_percent(dyssol::wet_percent_from_dry_basis(0.25)) == Approx(0.25).epsilon(1e-15));
   CHECK(dyssol::dry_basis_from_wet_percent(16) == Approx(16.0 / 84.0));
+}
+
+TEST_CASE("Surrogate: the shipped bulk-bed surrogate was exported from the default scene as it is now, and its files agree",
+          "[surrogate][shipped]") {
+  // data/porcelain/bulk_bed_surrogate/ holds what `export-surrogate` wrote from the sweep of
+  // scenes/porcelain/bulk_moisture_sweep.json. Its base scene's hash must be the hash of that
+  // sweep's base scene as it resolves today: a change to the default scene or its model files
+  // makes the shipped surrogate stale, and this test says so.
+  const fs::path dir = "data/porcelain/bulk_bed_surrogate";
+  const json j = json::parse(read_text(dir / "surrogate.json"));
+  const SweepSpec sweep = read_sweep("scenes/porcelain/bulk_moisture_sweep.json");
+  INFO("re-export it: granupress reproduce-laws --out out/laws && granupress export-surrogate out/laws/sweep.h5 --out " << dir.string());
+  CHECK(j.at("source").at("base_scene_hash") == "fnv1a64:" + fnv1a64_hex(sweep.base_text));
+  // The Dyssol fragment carries the JSON's coefficients, pressure by pressure.
+  const std::string fragment = read_text(dir / "dyssol_unit_parameters.txt");
+  auto list = [&](const std::string& name) {
+    const std::string key = "\"" + name + "\" ";
+    const std::size_t at = fragment.find(key);
+    REQUIRE(at != std::string::npos);
+    std::istringstream line(fragment.substr(at + key.size(), fragment.find('\n', at) - at - key.size()));
+    std::vector<double> v;
+    for (double x; line >> x;) v.push_back(x);
+    return v;
+  };
+  const std::vector<double> P = list("Tabulated pressures"), da = list("Density a"), db = list("Density b"),
+                            pa = list("Porosity a"), pb = list("Porosity b");
+  const json& dfits = j.at("green_density_wet").at("fits");
+  const json& pfits = j.at("porosity").at("fits");
+  REQUIRE(P.size() == dfits.size());
+  REQUIRE(P.size() >= 2);
+  for (std::size_t i = 0; i < P.size(); ++i) {
+    CHECK(P[i] == Approx(dfits[i].at("pressure_Pa").get<double>()).epsilon(1e-12));
+    CHECK(da[i] == Approx(dfits[i].at("a").get<double>()).epsilon(1e-12));
+    CHECK(db[i] == Approx(dfits[i].at("b").get<double>()).epsilon(1e-12));
+    CHECK(pa[i] == Approx(pfits[i].at("a").get<double>()).epsilon(1e-12));
+    CHECK(pb[i] == Approx(pfits[i].at("b").get<double>()).epsilon(1e-12));
+  }
+  // It spans what the issue asks: 5-25 MPa and 1.5-16 wt.%.
+  CHECK(P.front() == 5e6);
+  CHECK(P.back() == 25e6);
+  CHECK(j.at("moisture").at("valid_min_percent") == 1.5);
+  CHECK(j.at("moisture").at("valid_max_percent") == 16.0);
 }
