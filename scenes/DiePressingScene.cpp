@@ -260,6 +260,7 @@ bool DiePressingScene::after_step(System& s) {
           punch.motion.active()->label == "press") {
         punch.motion.end_stage(punch.point);
         est_total_ = s.time + after_press_duration(z0_ - punch.point.z);  // the press's travel is known now
+        row_request_ = true;
       }
       if (phase_ != Phase::Withdraw) {
         unloaded_.height_at_peak = punch.point.z - floor_z_;  // the last loaded height
@@ -276,8 +277,9 @@ bool DiePressingScene::after_step(System& s) {
       const MotionStage* a = punch.motion.active();
       // The relaxation (a hold after the withdrawal) counts as the withdraw phase: the punch is off the compact.
       const bool lifting = a->kind == MotionStage::Kind::MoveBack || (a->kind == MotionStage::Kind::Move && a->velocity.z > 0);
+      // The step the press stopped on its target stays a press row: the loading curve ends on it.
       phase_ = lifting || phase_ == Phase::Withdraw ? Phase::Withdraw
-               : a->kind == MotionStage::Kind::Move ? Phase::Press
+               : a->kind == MotionStage::Kind::Move || row_request_ ? Phase::Press
                : Phase::Hold;
       return false;
     }

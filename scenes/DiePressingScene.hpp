@@ -8,6 +8,7 @@
 // The pore water (models/PoreWater.hpp, undrained, on by default) carries load once the compact
 // has no air left; until then its pressure is zero and the stress is the grains' alone.
 #pragma once
+#include <utility>
 #include <cmath>
 
 #include "core/run/SceneController.hpp"
@@ -29,6 +30,7 @@ class DiePressingScene final : public SceneController {
   double expected_impact_speed(const System& s) const override;
   void summary(const System& s, std::map<std::string, double>& values, std::ostream& out) const override;
   void archive(StateArchive& a) override;
+  bool take_row_request() override { return std::exchange(row_request_, false); }
 
   double strain(const System& s) const;
   double stress(const System& s) const;          // total: the grains' plus the pore water's
@@ -43,6 +45,9 @@ class DiePressingScene final : public SceneController {
   DiePressingSpec d_;
   Vec3 gravity_;
   Phase phase_ = Phase::Settle;
+  // The press just stopped on its target stress: that state is the loading curve's last row (set and
+  // taken within one step, so no checkpoint holds it).
+  bool row_request_ = false;
   int die_ = -1, punch_ = -1, floor_ = -1;
   double area_ = 0, h0_ = 0, z0_ = 0, floor_z_ = 0, t_press_ = 0, est_total_ = 0;
   double max_stress_ = 0, strain_at_max_ = 0, settle_time_ = 0, settle_vmax_ = 0;

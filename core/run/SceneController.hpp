@@ -34,6 +34,9 @@ class SceneController {
   // After a resume, with the state read back: put into the System what the phase implies and the
   // checkpoint does not hold (the settle phase's friction, SettleFriction).
   virtual void resumed(System& s) { (void)s; }
+  // A state the scene wants in the series besides the regular rows (the die press stopping on its
+  // target stress: the loading curve's last point); asked once per step, true once per request.
+  virtual bool take_row_request() { return false; }
 
   std::vector<std::string> columns(const System& s) const {
     std::vector<std::string> names;

@@ -720,7 +720,7 @@ RunOutcome run_scene(const SceneSpec& spec, BuiltScene& b, const RunOptions& opt
     // and wall forces, the energy balance), so that a blow-up stops the run before it writes inf or
     // NaN (the stability stress test at 5 x the time-step limit wrote such rows for 40 steps before
     // the full check caught it).
-    const bool row_due = s.time >= L.next_series || done;
+    const bool row_due = s.time >= L.next_series || done || c.take_row_request();
     const bool snap_due = s.time >= L.next_snap && !done;
     const bool full_check = s.step % spec.monitor_every == 0 || done || stop_now;
     if (full_check || row_due || snap_due) {
@@ -747,8 +747,10 @@ RunOutcome run_scene(const SceneSpec& spec, BuiltScene& b, const RunOptions& opt
       c.row(s, row);
       spec.extra_series.append(s, row);
       res.add_row(row);
-      L.next_series += series_dt;
-      while (L.next_series <= s.time) L.next_series += series_dt;
+      if (s.time >= L.next_series) {  // a requested row leaves the regular ones where they were
+        L.next_series += series_dt;
+        while (L.next_series <= s.time) L.next_series += series_dt;
+      }
     }
     if (snap_due) {
       res.snapshot(s.time, s.p, "", &s.bonds);

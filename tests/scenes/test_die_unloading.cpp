@@ -3,6 +3,7 @@
 #include <numbers>
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <sstream>
@@ -62,6 +63,22 @@ TEST_CASE("After unloading, one elastic sphere pressed in the die springs back b
   CHECK(v.at("spring_back_at_release") == Approx(expected).epsilon(0.01));
   // Under load the density was higher than after unloading: the punch left a springing compact.
   CHECK(v.at("green_density_wet_after_unloading_kg_m3") < m / (kPi * Rd * Rd * (2 * R - 2 * delta)));
+  // The loading curve ends on the step the press stopped: its last press row carries the target
+  // stress (the series' regular rows straddle it), so a reading at the target stress finds it.
+  const auto col = [&](const std::string& name) {
+    const auto it = std::find(r.columns.begin(), r.columns.end(), name);
+    REQUIRE(it != r.columns.end());
+    return std::size_t(it - r.columns.begin());
+  };
+  const std::size_t cp = col("phase"), cs = col("stress_Pa"), ct = col("time_s");
+  double last_press = 0, gap = 0;
+  for (std::size_t k = 0; k < r.rows.size(); ++k) {
+    if (r.rows[k][cp] == 1) last_press = r.rows[k][cs];
+    if (k > 0) gap = std::max(gap, r.rows[k][ct] - r.rows[k - 1][ct]);
+  }
+  CHECK(last_press >= F / (kPi * Rd * Rd));
+  CHECK(last_press == v.at("max_stress_Pa"));
+  CHECK(gap <= 1.0001 * spec.series_interval + 2 * r.summary.at("time_step_s"));  // the regular rows keep their spacing
   // Beside the experiment: the laws at 5 wt.%, and mass conservation's bound with every pore full of
   // water: (solid + water mass) / (solid + water volume) for 1 kg of glass and its 5/95 kg of water.
   CHECK(v.at("experiment_green_density_wet_kg_m3") == Approx(1692 * std::exp(0.02107 * 5)).epsilon(1e-12));
