@@ -151,9 +151,11 @@ TEST_CASE("The bulk-bed model's data repeat Table 4 unchanged and add only the y
     b.erase(k);
   }
   CHECK(b == paper["bond_materials"][0]);
-  // Read at three moistures, the default bulk scene gets Table 4's bond steps and p_y 3 GPa at each.
+  // Read at three moistures, the default bulk scene gets Table 4's bond steps and the p_y that
+  // granupress calibrate fitted at 1.5 wt.% (scenes/porcelain/README.md) at each.
   json j = read_json_resolved("scenes/porcelain/bulk_bed_default.json");
-  for (auto [w, py, yield] : {std::tuple{1.5, 3e9, 2e6}, {7.5, 3e9, 0.9e6}, {12.5, 3e9, 0.6e6}}) {
+  constexpr double kFitted = 11943215116.604921;
+  for (auto [w, py, yield] : {std::tuple{1.5, kFitted, 2e6}, {7.5, kFitted, 0.9e6}, {12.5, kFitted, 0.6e6}}) {
     INFO("w = " << w);
     j["moisture"]["value_percent"] = w;
     const SceneSpec s = read_scene_text(j.dump(), "scenes/porcelain/bulk_bed_default.json");
