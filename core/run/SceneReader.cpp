@@ -4,6 +4,7 @@
 #include <fstream>
 #include <iomanip>
 #include <sstream>
+#include <stdexcept>
 #include <tuple>
 
 #include "Version.hpp"
@@ -380,17 +381,16 @@ void read_particles(JsonObject& root, SceneSpec& s) {
     co->finish();
     bool ok = !spheres.empty();
     for (const auto& q : spheres) ok = ok && q[3] > 0;
-    if (ok && s.plane_strain)
-      for (const auto& q : spheres)
-        if (q[1] != spheres[0][1]) {
-          co->diag().error(co->path() + (name == "custom" ? "/spheres_m" : "/preset"),
-                           "plane strain: a grain's sphere centres must lie in one x-z plane (the same y); found y = " +
-                               json(spheres[0][1]).dump() + " and " + json(q[1]).dump() + " m" + (name == "custom" ? "" : ": give \"spheres_m\" with y = 0"));
-          ok = false;
-          break;
-        }
     if (ok) {
-      s.clump_shapes.push_back(make_clump_shape(spheres, name, 160, s.plane_strain));
+      try {
+        s.clump_shapes.push_back(make_clump_shape(spheres, name, 160, s.plane_strain));
+      } catch (const std::invalid_argument& e) {  // plane strain: the spheres off one x-z plane
+        co->diag().error(co->path() + (name == "custom" ? "/spheres_m" : "/preset"),
+                         e.what() + std::string(name == "custom" ? "" : ": give \"spheres_m\" with y = 0"));
+        ok = false;
+      }
+    }
+    if (ok) {
       clump = int(s.clump_shapes.size()) - 1;
       ins.clumps = true;
       ins.size.kind = SizeDistribution::Kind::Constant;  // each clump in its bounding sphere

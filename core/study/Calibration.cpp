@@ -25,6 +25,31 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// A "set" object (the file's fixed changes, or one target's): JSON pointers into the base scene and
+// their values, each pointer checked against the base when it was read. Errors go to d under
+// `where`; the example pointer and value go into the messages.
+std::vector<std::pair<std::string, json>> read_pointer_set(const json& set, const std::string& where, const json& base,
+                                                            const std::string& base_file, const std::string& example,
+                                                            const std::string& example_value, Diagnostics& d) {
+  std::vector<std::pair<std::string, json>> out;
+  if (!set.is_object() || set.empty()) {
+    d.error(where, "found " + set.dump() + "; allowed: an object of JSON pointers into the base scene and their values, e.g. {\"" +
+                       example + "\": " + example_value + "}");
+    return out;
+  }
+  for (const auto& [ptr, v] : set.items()) {
+    try {
+      const json::json_pointer at(ptr);
+      const std::string why = !base.is_object() ? "" : at.empty() ? "the whole scene" : pointer_problem(base, base_file, at);
+      if (!why.empty()) d.error(where, "\"" + ptr + "\": " + why + "; allowed: a pointer to a value of the base scene");
+      else out.push_back({ptr, v});
+    } catch (const json::exception&) {
+      d.error(where, "\"" + ptr + "\" is not a JSON pointer; allowed: e.g. \"" + example + "\"");
+    }
+  }
+  return out;
+}
+
 std::string resolve(const std::string& rel, const std::string& relative_to) {
   const fs::path p(rel);
   return (p.is_absolute() ? p : fs::path(relative_to).parent_path() / p).lexically_normal().string();
@@ -79,21 +104,9 @@ CalibrationSpec read_calibration(const std::string& path) {
   // another contact law, the bond yields of a variant, without a copy of the scene file.
   if (j.contains("set")) {
     root.object("set");  // a known key; its own keys are JSON pointers, read here
-    const json& set = j["set"];
-    if (!set.is_object() || set.empty()) {
-      d.error("/set", "found " + set.dump() + "; allowed: an object of JSON pointers into the base scene and their values, "
-                      "e.g. {\"/contact_law/model\": \"hertz_mindlin_plastic\"}");
-    } else if (s.base.is_object()) {
-      for (const auto& [ptr, v] : set.items()) {
-        try {
-          const json::json_pointer at(ptr);
-          const std::string why = at.empty() ? "the whole scene" : pointer_problem(s.base, s.base_file, at);
-          if (!why.empty()) d.error("/set", "\"" + ptr + "\": " + why + "; allowed: a pointer to a value of the base scene");
-          else s.base[at] = v;
-        } catch (const json::exception&) {
-          d.error("/set", "\"" + ptr + "\" is not a JSON pointer; allowed: e.g. \"/bond_materials/0/bending_yield_Pa\"");
-        }
-      }
+    const auto changes = read_pointer_set(j["set"], "/set", s.base, s.base_file, "/contact_law/model", "\"hertz_mindlin_plastic\"", d);
+    if (s.base.is_object() && !changes.empty()) {
+      for (const auto& [ptr, v] : changes) s.base[json::json_pointer(ptr)] = v;
       s.base_text = s.base.dump(1);  // what the runs and the log's identity use
     }
   }
@@ -168,25 +181,13 @@ CalibrationSpec read_calibration(const std::string& path) {
     c.finish();
     const json& values = j["targets"][t]["summary"];
     const std::string at = c.path() + "/summary";
-    if (j["targets"][t].contains("set")) {
-      const json& set = j["targets"][t]["set"];
-      if (!set.is_object() || set.empty())
-        d.error(c.path() + "/set", "found " + set.dump() + "; allowed: an object of JSON pointers into the base scene and their values, "
-                                   "e.g. {\"/particles/granule_bed/seed\": 2}");
-      else
-        for (const auto& [ptr, v] : set.items()) {
-          try {
-            const json::json_pointer p(ptr);
-            const std::string why = !s.base.is_object() ? "" : p.empty() ? "the whole scene" : pointer_problem(s.base, s.base_file, p);
-            if (!why.empty()) d.error(c.path() + "/set", "\"" + ptr + "\": " + why + "; allowed: a pointer to a value of the base scene");
-            else if (ptr == "/moisture/value_percent")
-              d.error(c.path() + "/set", "\"" + ptr + "\": give the target's moisture as \"moisture_percent\"");
-            else m.set.push_back({ptr, v});
-          } catch (const json::exception&) {
-            d.error(c.path() + "/set", "\"" + ptr + "\" is not a JSON pointer; allowed: e.g. \"/particles/granule_bed/seed\"");
-          }
-        }
-    }
+    if (j["targets"][t].contains("set"))
+      for (auto& [ptr, v] : read_pointer_set(j["targets"][t]["set"], c.path() + "/set", s.base, s.base_file,
+                                             "/particles/granule_bed/seed", "2", d)) {
+        if (ptr == "/moisture/value_percent")
+          d.error(c.path() + "/set", "\"" + ptr + "\": give the target's moisture as \"moisture_percent\"");
+        else m.set.push_back({ptr, v});
+      }
     if (values.is_object() && values.empty())
       d.error(at, "found {}; allowed: measured values by summary key, e.g. {\"green_density_wet_after_unloading_kg_m3\": 1747}");
     if (values.is_object())
